@@ -1,7 +1,6 @@
 """Single-process layout: every node in this process on one EventsExecutor, private context."""
 from __future__ import annotations
 
-import io
 import os
 import time
 from typing import Sequence
@@ -9,12 +8,12 @@ from typing import Sequence
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException
-from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 
 from wavefoil_twin.nodes.domain import LOCAL_DISCOVERY
 from wavefoil_twin.nodes.factory import make_node
 from wavefoil_twin.nodes.recorder import RecorderNode
+from wavefoil_twin.nodes.runner import events_executor
 from wavefoil_twin.nodes.sim_clock import SimClockNode
 
 
@@ -42,7 +41,7 @@ def run_in_process(steppers: Sequence, *, domain: int, common: dict, clock: dict
                                     **kw)
         sim_clock = SimClockNode(parameter_overrides=_params(
             {**common, **clock, 'wait_for_recorder': recorder is not None}), **kw)
-        executor = _events_executor(context)
+        executor = events_executor(context)
         for n in [*nodes, *([recorder] if recorder else []), sim_clock]:
             executor.add_node(n)
         deadline = None if max_wall_s is None else time.monotonic() + max_wall_s
@@ -76,19 +75,3 @@ def run_in_process(steppers: Sequence, *, domain: int, common: dict, clock: dict
         rclpy.try_shutdown(context=context)
     return {'clock': status, 'nodes': node_status, 'recorder': rec_status, 'error': error}
 
-
-def _events_executor(context):
-    """EventsExecutor, also where sys.stderr is no real file (pytest capture, a GUI).
-
-    Its constructor calls faulthandler.enable(), which needs a file descriptor: give it the
-    process's real stderr for that call.
-    """
-    import sys
-    try:
-        return EventsExecutor(context=context)
-    except io.UnsupportedOperation:
-        saved, sys.stderr = sys.stderr, sys.__stderr__
-        try:
-            return EventsExecutor(context=context)
-        finally:
-            sys.stderr = saved

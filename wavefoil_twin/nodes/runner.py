@@ -1,44 +1,96 @@
-"""The jazzy main() skeleton shared by every node executable (SingleThreadedExecutor)."""
+"""The jazzy main() skeleton shared by every node executable, on an EventsExecutor.
+
+Why EventsExecutor and a spin_once loop: measured here, a lockstep step through six worker
+processes costs several times less with rclpy's EventsExecutor than with the
+SingleThreadedExecutor, but in a process of its own it neither wakes for rclpy's SIGINT/SIGTERM
+handler nor returns from an untimed spin_until_future_complete (it busy-waits). So signals are
+caught in Python and the executor is spun in bounded slices that check them.
+"""
 from __future__ import annotations
 
+import io
+import signal
 import sys
+import threading
 from typing import Callable
 
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.signals import SignalHandlerOptions
 
 from wavefoil_twin.errors import TwinConfigError
 
+SPIN_SLICE_S = 0.1  # longest a node takes to notice a signal or a shutdown
+
+
+def events_executor(context=None) -> EventsExecutor:
+    """EventsExecutor, also where sys.stderr is no real file (pytest capture, a GUI).
+
+    Its constructor calls faulthandler.enable(), which needs a file descriptor: give it the
+    process's real stderr for that call.
+    """
+    try:
+        return EventsExecutor(context=context)
+    except io.UnsupportedOperation:
+        saved, sys.stderr = sys.stderr, sys.__stderr__
+        try:
+            return EventsExecutor(context=context)
+        finally:
+            sys.stderr = saved
+
+
+class _Signals:
+    """Remember SIGINT/SIGTERM (main thread only) so the spin loop can end cleanly."""
+
+    def __init__(self) -> None:
+        self.received: int | None = None
+        self._old: dict = {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self._old[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def _handle(self, signum, frame) -> None:
+        self.received = signum
+
+    def __exit__(self, *exc) -> None:
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+
 
 def run_node(factory: Callable[[], object], args=None) -> int:
-    """rclpy.init, build the node, spin until done or shut down, always clean up.
+    """rclpy.init, build the node, spin until done, a signal or shutdown; always clean up.
 
     Returns 0 on a clean end, 1 if the node could not start, 2 if it failed while running.
-    rclpy's signal handlers turn SIGINT and SIGTERM into a context shutdown.
     """
-    rclpy.init(args=args)
-    node = None
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    node, executor = None, None
     code = 0
-    try:
-        node = factory()
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        finished = getattr(node, 'finished', None)
-        if finished is not None:
-            executor.spin_until_future_complete(finished)
-        else:
-            executor.spin()
-        if getattr(node, 'failed', None):
-            code = 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (TwinConfigError, ValueError, OSError, ImportError) as exc:
-        print(f'error: {exc}', file=sys.stderr)
-        code = 1
-    finally:
-        if node is not None:
-            if hasattr(node, 'write_status'):
-                node.write_status()
-            node.destroy_node()
-        rclpy.try_shutdown()
+    with _Signals() as signals:
+        try:
+            node = factory()
+            executor = events_executor()
+            executor.add_node(node)
+            finished = getattr(node, 'finished', None)
+            while signals.received is None and rclpy.ok() and not (
+                    finished is not None and finished.done()):
+                executor.spin_once(timeout_sec=SPIN_SLICE_S)
+            if getattr(node, 'failed', None):
+                code = 2
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        except (TwinConfigError, ValueError, OSError, ImportError) as exc:
+            print(f'error: {exc}', file=sys.stderr)
+            code = 1
+        finally:
+            if executor is not None:
+                executor.shutdown(timeout_sec=1.0)
+            if node is not None:
+                if hasattr(node, 'write_status'):
+                    node.write_status()
+                node.destroy_node()
+            rclpy.try_shutdown()
     return code
