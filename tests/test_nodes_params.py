@@ -91,3 +91,33 @@ def test_mode_controller_rejects_invalid_commands_and_keeps_the_previous(ctx):
         executor.shutdown(timeout_sec=1.0)
         pub_node.destroy_node()
         node.destroy_node()
+
+
+def test_node_clock_follows_the_sim_ticks(ctx, steppers):
+    """A lockstep node's ROS clock reads the newest tick (what use_sim_time gives a node)."""
+    from rosgraph_msgs.msg import Clock
+
+    from wavefoil_twin.nodes import cdr
+    node = FoilNode('fwd', context=ctx, steppers=steppers, parameter_overrides=config_params())
+    probe = rclpy.create_node('clock_probe', context=ctx)
+    tick = probe.create_publisher(Clock, 'clock', qos.CLOCK)
+    executor = SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
+    executor.add_node(probe)
+    try:
+        deadline = time.monotonic() + 10.0
+        while tick.get_subscription_count() < 1 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        tick.publish(cdr.clock_encoder().encode(0, ()))
+        while node.core.tick < 0 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        assert node.get_clock().now().nanoseconds == 0
+        tick.publish(cdr.clock_encoder().encode(10_000_000, ()))
+        while node.core.tick < 1 and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        assert node.core.tick == 1
+        assert node.get_clock().now().nanoseconds == 10_000_000
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy_node()
+        node.destroy_node()

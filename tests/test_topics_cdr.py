@@ -59,6 +59,26 @@ def test_encode_matches_rclpy_bit_for_bit(spec):
     assert {k: bits(v) for k, v in back.items()} == {k: bits(v) for k, v in values.items()}
 
 
+@pytest.mark.parametrize('spec', SPECS, ids=lambda s: s.name)
+def test_exact_layout_fast_path_and_its_fallback(spec):
+    """decode() unpacks the graph's own layout in one call; any other bytes of the type (here
+    another frame id of the same length) take the general path and give the same values."""
+    rng = random.Random(spec.name + 'fast')
+    codec = TopicCodec(spec)
+    values = sample(spec, rng)
+    data = codec.encode(5_000_000_000, values)
+    assert codec._match(data) is not None
+    stamp, back = codec.decode(data)
+    assert stamp == 5_000_000_000
+    assert {k: bits(v) for k, v in back.items()} == {k: bits(v) for k, v in values.items()}
+    msg = deserialize_message(data, message_class(spec.type_name))
+    msg.header.frame_id = 'q' * len(spec.frame) if spec.frame else 'q'
+    other = canonical_cdr(spec.type_name, serialize_message(msg))
+    assert codec._match(other) is None
+    stamp, back = codec.decode(other)
+    assert {k: bits(v) for k, v in back.items()} == {k: bits(v) for k, v in values.items()}
+
+
 def test_nan_payload_survives():
     spec = next(s for s in SPECS if s.name == 'hull/twist')
     nan = struct.unpack('<d', b'\x01\x00\x00\x00\x00\x00\xf8\x7f')[0]

@@ -11,7 +11,7 @@ import csv
 import importlib
 import shutil
 import struct
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import ExitStack
 from dataclasses import dataclass
 from functools import cache
@@ -191,27 +191,36 @@ class BagWriter:
         """Write CDR bytes (as from rclpy.serialization.serialize_message) at SIM time stamp_ns.
 
         The bytes are stored as canonical_cdr() of them (exact length, zero padding), unless the
-        caller vouches that they are canonical already (``canonical=True``: no re-encoding, the
-        recorder's hot path for the graph's own encoder).
+        caller vouches that they are canonical already (``canonical=True``: no re-encoding).
+        """
+        write = self.canonical_writer(topic)
+        if not canonical:
+            try:
+                data = canonical_cdr(self._specs[topic].type_name, data)
+            except ValueError as exc:
+                raise ValueError(f'{topic}: {exc}') from None
+        write(index(stamp_ns), bytes(data))
+
+    def canonical_writer(self, topic: str) -> Callable[[int, bytes], None]:
+        """write(stamp_ns, data) for one topic's canonical CDR bytes: the recorder's hot path.
+
+        The topic is resolved once here, so each call only checks the stamp and appends.
         """
         if self._writer is None:
             raise RuntimeError(f'bag {self.path} is not open')
         if topic not in self._connections:
             raise KeyError(f'topic {topic!r} was not added; have {sorted(self._connections)}')
-        stamp_ns = index(stamp_ns)
-        if stamp_ns < 0:
-            raise ValueError(f'{topic}: negative stamp {stamp_ns} ns')
-        if canonical:
-            data = bytes(data)
-        else:
-            try:
-                data = canonical_cdr(self._specs[topic].type_name, data)
-            except ValueError as exc:
-                raise ValueError(f'{topic}: {exc}') from None
-        self._writer.write(self._connections[topic], stamp_ns, data)
-        self.message_count += 1
-        self.bytes_written += len(data)
+        connection, append = self._connections[topic], self._writer.write
 
+        def write(stamp_ns: int, data: bytes) -> None:
+            if stamp_ns < 0:
+                raise ValueError(f'{topic}: negative stamp {stamp_ns} ns')
+            if self._writer is None:
+                raise RuntimeError(f'bag {self.path} is not open')
+            append(connection, stamp_ns, data)
+            self.message_count += 1
+            self.bytes_written += len(data)
+        return write
 
 def _qos_dict(qos: Qos) -> dict:
     return {'reliability': qos.reliability.name.lower(), 'durability': qos.durability.name.lower(),

@@ -10,7 +10,8 @@ tests/test_topics_cdr.py proves it against rclpy's own serializer for every layo
 from __future__ import annotations
 
 import struct
-from typing import Sequence
+from operator import itemgetter
+from typing import Callable, Sequence
 
 ENCAPSULATION = b'\x00\x01\x00\x00'  # CDR_LE, no options
 _HEAD = struct.Struct('<iI')
@@ -78,12 +79,23 @@ class _Builder:
 
 
 class Encoder:
-    """Packs (stamp, float values) into CDR bytes for one fixed layout."""
+    """Packs (stamp, float values) into CDR bytes for one fixed layout, and reads it back."""
 
     def __init__(self, packer: struct.Struct, plan: tuple):
+        self._struct = packer
         self._pack = packer.pack
         self._plan = plan
         self.n_values = sum(p for p in plan if isinstance(p, int))
+        # positions in packer.unpack(...) of the constants and of each value
+        pos, self._const_pos, self._consts, self.value_pos = 3, [], [], []
+        for p in plan:
+            if isinstance(p, int):
+                self.value_pos.extend(range(pos, pos + p))
+                pos += p
+            else:
+                self._const_pos.append(pos)
+                self._consts.append(p)
+                pos += 1
 
     def encode(self, stamp_ns: int, values: Sequence[float]) -> bytes:
         if len(values) != self.n_values:
@@ -98,6 +110,36 @@ class Encoder:
             else:
                 args.append(p)
         return self._pack(*args)
+
+    def matcher(self, positions: Sequence[int]) -> Callable[[bytes], tuple | None]:
+        """match(data) -> (stamp_ns, values at `positions` of the value list), or None.
+
+        None unless the bytes have exactly this layout (same length, frame id, names and array
+        sizes): then the caller decodes them the general way. One unpack per message.
+        """
+        unpack, size = self._struct.unpack, self._struct.size
+        consts = tuple([ENCAPSULATION, *self._consts])
+        const_of = _getter([0, *self._const_pos])
+        values_of = _getter([self.value_pos[i] for i in positions])
+
+        def match(data) -> tuple | None:
+            if len(data) != size:
+                return None
+            u = unpack(data)
+            if const_of(u) != consts:
+                return None
+            return u[1] * 1_000_000_000 + u[2], values_of(u)
+        return match
+
+
+def _getter(positions: Sequence[int]) -> Callable[[tuple], tuple]:
+    """u -> tuple of u at positions (also for zero or one position)."""
+    if len(positions) == 1:
+        (i,) = positions
+        return lambda u: (u[i],)
+    if not positions:
+        return lambda u: ()
+    return itemgetter(*positions)
 
 
 def geometry_encoder(type_name: str, frame_id: str) -> Encoder:

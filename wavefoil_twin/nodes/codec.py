@@ -39,6 +39,7 @@ class TopicCodec:
         else:
             raise ValueError(f'topic {spec.name}: unknown kind {spec.kind!r}')
         self._pitch = ('hull.pitch_rad' if spec.type_name == POSE else None)
+        self._match = self._encoder.matcher(self._index)
 
     def encode(self, stamp_ns: int, signals: Mapping[str, float]) -> bytes:
         """CDR bytes of this topic's message for the given outputs, stamped stamp_ns."""
@@ -52,6 +53,9 @@ class TopicCodec:
 
     def decode(self, data) -> tuple[int, dict[str, float]]:
         """(stamp_ns, {signal: value}) of a message of this topic; ValueError on a mismatch."""
+        exact = self._match(data)   # the layout this graph's encoder writes: one unpack
+        if exact is not None:
+            return exact[0], dict(zip(self.signals, exact[1]))
         if self.spec.kind == 'geometry':
             stamp, values = cdr.decode_geometry(data, self._n)
         else:

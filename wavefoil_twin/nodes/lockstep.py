@@ -10,8 +10,10 @@ import json
 from pathlib import Path
 from typing import Sequence
 
+from rclpy.clock_type import ClockType
 from rclpy.node import Node
 from rclpy.task import Future
+from rclpy.time import Time
 from rclpy.time_source import TimeSource
 from rosgraph_msgs.msg import Clock
 
@@ -67,6 +69,8 @@ class LockstepNode(Node):
                                          self._input_callback(s.name, codec),
                                          qos.BY_NAME[s.qos], raw=True)
         self.create_subscription(Clock, CLOCK_TOPIC, self._on_tick, qos.CLOCK, raw=True)
+        # The node's clock follows the ticks (what use_sim_time does), set directly: cheaper than
+        # a TimeSource subscribing to /clock a second time.
         self._sim_time = TimeSource()
         self._sim_time.ros_time_is_active = True
         self._sim_time.attach_clock(self.get_clock())
@@ -116,10 +120,8 @@ class LockstepNode(Node):
     def _on_tick(self, data: bytes) -> None:
         if self.failed is None:
             stamp = cdr.stamp_ns(data)
-            sec, nsec = cdr.split_ns(stamp)
-            msg = Clock()
-            msg.clock.sec, msg.clock.nanosec = sec, nsec
-            self._sim_time.clock_callback(msg)
+            self.get_clock().set_ros_time_override(Time(nanoseconds=stamp,
+                                                        clock_type=ClockType.ROS_TIME))
             self._run(self.core.on_tick, stamp)
 
     def _run(self, fn, *args) -> None:

@@ -54,6 +54,7 @@ class RecorderNode(Node):
             BagTopic(self.names[t], ty, qos.BY_NAME[q]) for t, ty, q in bag_topics]).open()
         self.latest: dict[str, int] = {}
         self.progress = -1
+        self._at_progress = len(self.lockstep_topics)  # topics whose latest == progress
         self.last_tick_ns = 0
         self._progress_pub = self.create_publisher(Clock, PROGRESS_TOPIC, qos.LOCKSTEP)
         self._encoder = cdr.clock_encoder()
@@ -65,34 +66,42 @@ class RecorderNode(Node):
 
     def _callback(self, topic: str, kind: str):
         name = self.names[topic]
+        if kind == 'cmd':     # foreign publishers: re-encoded as canonical CDR, at the newest tick
+            def command(data: bytes) -> None:
+                self.writer.write_serialized(name, self.last_tick_ns, data)
+            return command
         # the lockstep encoder (nodes/cdr.py) writes canonical CDR already (checked for every
-        # topic in tests/test_topics_cdr.py), so only foreign commands are re-encoded
-        canonical = kind != 'cmd'
-
-        def write(topic_name: str, stamp_ns: int, data: bytes) -> None:
-            self.writer.write_serialized(topic_name, stamp_ns, data, canonical=canonical)
-
-        def callback(data: bytes) -> None:
-            if kind == 'cmd':
-                write(name, self.last_tick_ns, data)
-                return
-            stamp = cdr.stamp_ns(data)
-            write(name, stamp, data)
-            if kind == 'clock':
+        # topic in tests/test_topics_cdr.py)
+        write, stamp_of, dt_ns = self.writer.canonical_writer(name), cdr.stamp_ns, self.dt_ns
+        if kind == 'clock':
+            def clock(data: bytes) -> None:
+                stamp = stamp_of(data)
+                write(stamp, data)
                 self.last_tick_ns = max(self.last_tick_ns, stamp)
-            else:
-                self._count(topic, stamp // self.dt_ns)
-        return callback
+            return clock
+
+        def step(data: bytes) -> None:
+            stamp = stamp_of(data)
+            write(stamp, data)
+            self._count(topic, stamp // dt_ns)
+        return step
 
     def _count(self, topic: str, k: int) -> None:
         # Progress is the newest step every lockstep topic has reached. In lockstep mode that is
         # the newest step held completely; in realtime mode a late node may skip steps, and a
-        # per-step count would then never complete.
-        if k > self.latest.get(topic, -1):
-            self.latest[topic] = k
-        if len(self.latest) < max(len(self.lockstep_topics), 1):
+        # per-step count would then never complete. The minimum is recomputed only when the
+        # last topic holding it back moves on.
+        old = self.latest.get(topic, -1)
+        if k <= old:
+            return
+        self.latest[topic] = k
+        if old > self.progress:
+            return
+        self._at_progress -= 1
+        if self._at_progress > 0 or len(self.latest) < len(self.lockstep_topics):
             return
         newest = min(self.latest.values())
+        self._at_progress = sum(1 for v in self.latest.values() if v == newest)
         if newest > self.progress:
             self.progress = newest
             self._progress_pub.publish(self._encoder.encode(self.progress * self.dt_ns, ()))
