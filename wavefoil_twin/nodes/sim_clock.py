@@ -63,6 +63,7 @@ class SimClockNode(Node):
         if g('wait_for_recorder').value:
             self.seen[RECORDER] = -1
         self.changed = {n: time.monotonic() for n in self.seen}
+        self._window = {n: qos.RECORDER_WINDOW if n == RECORDER else 0 for n in self.seen}
         self.n = 0
         self.failed: str | None = None
         self.missing: list[str] = []
@@ -86,23 +87,24 @@ class SimClockNode(Node):
 
     def _tick(self, n: int) -> None:
         self.n = n
+        # the barrier for tick n + 1, kept as a count so that each sample costs O(1)
+        self._behind = sum(1 for name, k in self.seen.items() if k < n - self._window[name])
         self._last_tick = time.monotonic()
         self._pub.publish(self._encoder.encode(n * self.dt_ns, ()))
 
     def _seen_callback(self, name: str):
+        window = self._window[name]
+
         def callback(data: bytes) -> None:
             k = cdr.stamp_ns(data) // self.dt_ns
-            if k > self.seen[name]:
+            old = self.seen[name]
+            if k > old:
                 self.seen[name] = k
                 self.changed[name] = time.monotonic()
+                if old < self.n - window <= k:
+                    self._behind -= 1
                 self._advance()
         return callback
-
-    def _window(self, name: str) -> int:
-        return qos.RECORDER_WINDOW if name == RECORDER else 0
-
-    def _all_hold(self, n: int) -> bool:
-        return all(k >= n - self._window(name) for name, k in self.seen.items())
 
     def _advance(self) -> None:
         if self.finished.done():
@@ -112,7 +114,7 @@ class SimClockNode(Node):
                 return            # every node, the recorder too, must hold t=0 first
             self.wall_first_step = time.monotonic()
         if not self.realtime:
-            while self.n < self.n_steps and self._all_hold(self.n):
+            while self.n < self.n_steps and self._behind == 0:
                 self._tick(self.n + 1)
         if self.n == self.n_steps and min(self.seen.values()) >= self.n_steps:
             self._finish(None)
@@ -139,7 +141,7 @@ class SimClockNode(Node):
                     if k < self.n and now - self.changed[n] > self.step_timeout_s]
         elif now - self._last_tick > self.step_timeout_s or (
                 self.n == self.n_steps and now - self._last_tick > self.step_timeout_s):
-            late = [n for n, k in self.seen.items() if k < self.n - self._window(n)
+            late = [n for n, k in self.seen.items() if k < self.n - self._window[n]
                     or (self.n == self.n_steps and k < self.n)]
         else:
             late = []
