@@ -98,6 +98,10 @@ class Encoder:
                 pos += 1
 
     def encode(self, stamp_ns: int, values: Sequence[float]) -> bytes:
+        return self.pack(self.args(stamp_ns, values))
+
+    def args(self, stamp_ns: int, values: Sequence[float]) -> list:
+        """The packer's arguments; value j sits at args[value_pos[j]], sec and nsec at 1, 2."""
         if len(values) != self.n_values:
             raise ValueError(f'expected {self.n_values} values, got {len(values)}')
         sec, nsec = divmod(stamp_ns, 1_000_000_000)
@@ -109,6 +113,10 @@ class Encoder:
                 i += p
             else:
                 args.append(p)
+        return args
+
+    def pack(self, args: Sequence) -> bytes:
+        """CDR bytes of a full argument list as made by args()."""
         return self._pack(*args)
 
     def matcher(self, positions: Sequence[int]) -> Callable[[bytes], tuple | None]:

@@ -40,16 +40,22 @@ class TopicCodec:
             raise ValueError(f'topic {spec.name}: unknown kind {spec.kind!r}')
         self._pitch = ('hull.pitch_rad' if spec.type_name == POSE else None)
         self._match = self._encoder.matcher(self._index)
+        # encode fills a copy of the packer's argument list in place
+        pos = self._encoder.value_pos
+        self._args = self._encoder.args(0, self._defaults)
+        self._slots = [(pos[i], name) for i, name in zip(self._index, self.signals)]
+        self._quaternion = [pos[i] for i in _ORIENTATION] if self._pitch else []
 
     def encode(self, stamp_ns: int, signals: Mapping[str, float]) -> bytes:
         """CDR bytes of this topic's message for the given outputs, stamped stamp_ns."""
-        values = list(self._defaults)
-        for i, name in zip(self._index, self.signals):
-            values[i] = signals[name]
+        args = self._args.copy()
+        args[1], args[2] = divmod(stamp_ns, 1_000_000_000)
+        for i, name in self._slots:
+            args[i] = signals[name]
         if self._pitch is not None and self._pitch in signals:
-            for i, q in zip(_ORIENTATION, pitch_quaternion(signals[self._pitch])):
-                values[i] = q
-        return self._encoder.encode(stamp_ns, values)
+            for i, q in zip(self._quaternion, pitch_quaternion(signals[self._pitch])):
+                args[i] = q
+        return self._encoder.pack(args)
 
     def decode(self, data) -> tuple[int, dict[str, float]]:
         """(stamp_ns, {signal: value}) of a message of this topic; ValueError on a mismatch."""
