@@ -328,3 +328,20 @@ def test_write_serialized_rejects_bytes_of_another_type(tmp_path):
             writer.write_serialized('/hull/twist', 0, serialize_message(Clock()))
         writer.write_serialized('/hull/twist', 1, serialize_message(TwistStamped()))
     assert [s for _, s, _ in read_messages(tmp_path / 'x')] == [1]
+
+
+def test_unfinished_mcap_streams_its_complete_records(bag):
+    """A writer killed before close leaves no summary: the graph still reads what was written."""
+    import struct
+
+    from wavefoil_twin.nodes.bag_series import iter_raw
+    mcap_file = next(bag.glob('*.mcap'))
+    data = mcap_file.read_bytes()
+    full = list(iter_raw(bag))
+    # footer: opcode, length, summary_start, summary_offset_start, crc, then the 8-byte magic
+    (summary_start,) = struct.unpack_from('<Q', data, len(data) - 8 - 20)
+    assert 0 < summary_start < len(data)
+    mcap_file.write_bytes(data[:summary_start])
+    assert sorted(iter_raw(bag)) == sorted(full)
+    mcap_file.write_bytes(data[:summary_start // 2])   # inside the chunk: nothing complete
+    assert list(iter_raw(bag)) == []

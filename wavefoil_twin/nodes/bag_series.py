@@ -5,23 +5,51 @@ from pathlib import Path
 from typing import Sequence
 
 import numpy as np
-from mcap.reader import make_reader
+from mcap.exceptions import McapError
+from mcap.reader import NonSeekingReader, make_reader
 
 from wavefoil_twin.engine import TimeSeries
 from wavefoil_twin.nodes.codec import TopicCodec
 from wavefoil_twin.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.topics import build_topics
 
+MCAP_MAGIC = b'\x89MCAP0\r\n'  # starts and ends every finished MCAP file (MCAP spec)
+
 
 def iter_raw(bag_dir, topics: Sequence[str] | None = None):
-    """(topic, log_time_ns, CDR bytes) of every message of a rosbag2 MCAP directory."""
+    """(topic, log_time_ns, CDR bytes) of every message of a rosbag2 MCAP directory.
+
+    An MCAP file that was never finished (its writer was killed) has no summary: it is then
+    streamed from the start up to the last complete record.
+    """
     files = sorted(Path(bag_dir).glob('*.mcap'))
     if not files:
         raise FileNotFoundError(f'no .mcap file in {bag_dir}')
     for file in files:
         with open(file, 'rb') as f:
-            for _, channel, message in make_reader(f).iter_messages(topics=topics):
+            if _finished(f):
+                messages = make_reader(f).iter_messages(topics=topics)
+            else:
+                messages = _until_truncated(NonSeekingReader(f).iter_messages(
+                    topics=topics, log_time_order=False))
+            for _, channel, message in messages:
                 yield channel.topic, message.log_time, message.data
+
+
+def _finished(f) -> bool:
+    """True if the file ends with the MCAP magic (its writer closed it); rewinds f."""
+    size = f.seek(0, 2)
+    f.seek(max(size - len(MCAP_MAGIC), 0))
+    tail = f.read()
+    f.seek(0)
+    return size >= 2 * len(MCAP_MAGIC) and tail == MCAP_MAGIC
+
+
+def _until_truncated(messages):
+    try:
+        yield from messages
+    except McapError:
+        return
 
 
 def timeseries_from_bag(bag_dir, steppers: Sequence, dt_s: float, *,
