@@ -75,6 +75,7 @@ foil:
   pitch_damping_nm_s_per_rad: 0.0
   heave_spring_n_per_m: 1000.0
   lift_deficiency: theodorsen
+  lift_direction: chord            # chord (thesis eq. 3.48-3.49) | flow (see fleur.yaml)
   finite_span: true
 
 foils:

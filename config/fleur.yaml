@@ -56,6 +56,9 @@ foil:                              # common to every foil; foils.<id> may overri
   pitch_damping_nm_s_per_rad: 0.0
   heave_spring_n_per_m: 1000.0     # k_z restoring spring of the relative heave (recovery)
   lift_deficiency: theodorsen      # theodorsen: |C(k)| at the encounter frequency | steady
+  lift_direction: chord            # chord: lift normal to the chord, as the thesis resolves it
+  #                                  (eq. 3.48-3.49; reproduces Table 6.1) | flow: normal to the
+  #                                  quarter-chord relative flow (textbook thin-aerofoil)
   finite_span: true                # lifting-line factor AR/(AR+2) (eq. 3.42)
 
 foils:

@@ -48,6 +48,33 @@ def test_static_pitch_balances_spring_and_quarter_chord_lift(spring, U):
     assert out['foil.fwd.spring_moment_nm'] == pytest.approx(spring * theta, rel=0.01)
 
 
+@pytest.mark.parametrize('direction', ['chord', 'flow'])
+@pytest.mark.parametrize('spring', [10.0, 200.0])
+def test_lift_direction_eq_3_48_3_49(spring, direction):
+    """Steady upflow. 'chord' (the thesis, eq. 3.48-3.49): the force is L (sin beta, cos beta)
+    plus drag along the relative flow, so a foil held near zero pitch (stiff spring) turns its
+    lift into heave force, not thrust. 'flow': lift normal to the relative flow."""
+    p = FoilParams(x_m=1.2, spring_constant_nm_per_rad=spring, pitch_damping_nm_s_per_rad=3.0,
+                   lift_direction=direction)
+    U, w = 0.5, 0.05
+    out = settle(FoilStepper('fwd', p), towed_inputs('fwd', U, w=w))
+    beta, lift, drag = out['foil.fwd.pitch_rad'], out['foil.fwd.lift_n'], out['foil.fwd.drag_n']
+    V = math.hypot(U, w)
+    assert lift > 0.0
+    if direction == 'chord':
+        fx, fz = lift * math.sin(beta) - drag * U / V, lift * math.cos(beta) + drag * w / V
+    else:
+        fx, fz = (lift * w - drag * U) / V, (lift * U + drag * w) / V
+    assert out['foil.fwd.force_x_n'] == pytest.approx(fx, rel=1e-6, abs=1e-9)
+    assert out['foil.fwd.force_z_n'] == pytest.approx(fz, rel=1e-6, abs=1e-9)
+
+
+def test_unknown_lift_direction_is_refused():
+    with pytest.raises(TwinConfigError, match=r"lift_direction must be 'chord' or 'flow', "
+                                              r"got 'span'"):
+        FoilParams(x_m=1.2, lift_direction='span')
+
+
 def test_locked_foil_hands_its_inertia_to_the_hull():
     p = FoilParams(x_m=-1.2)
     s = FoilStepper('aft', p)

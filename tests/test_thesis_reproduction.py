@@ -26,22 +26,16 @@ def spring(k: float) -> dict:
     return run(f'foil.spring_constant_nm_per_rad={k}')
 
 
-@pytest.mark.xfail(strict=True, reason='measured 0.10, 0.29, 0.52, 0.64 m/s for 5, 10, 20, 40 '
-                   'N m/rad: the model keeps speeding up with stiffness up to ~60 N m/rad, '
-                   'where the thesis drops to 0.27 at 40')
 def test_table_6_1_speed_ranking():
     s = {k: spring(k)['mean_speed_m_s'] for k in TABLE_6_1_SPEED_M_S}
     assert s[20.0] > s[10.0] > max(s[5.0], s[40.0])
 
 
 @pytest.mark.parametrize('k, expected', [
-    pytest.param(5.0, 0.22, marks=pytest.mark.xfail(
-        strict=True, reason='measured 0.10 m/s: the soft foil stalls (RMS AoA ~ 80 deg)')),
+    (5.0, 0.22),
     (10.0, 0.45),
     (20.0, 0.62),
-    pytest.param(40.0, 0.27, marks=pytest.mark.xfail(
-        strict=True, reason='measured 0.64 m/s: the thesis run stays in a slow, stalled regime '
-                            '(RMS AoA 35-41 deg) that the model leaves')),
+    (40.0, 0.27),
 ])
 def test_table_6_1_speed_within_40_percent(k, expected):
     assert spring(k)['mean_speed_m_s'] == pytest.approx(expected, rel=0.40)
@@ -64,8 +58,6 @@ def test_table_6_1_flapping_phase_within_30_deg(k):
     assert foils['fwd']['flapping_phase_deg'] == pytest.approx(fwd, abs=30.0)
 
 
-@pytest.mark.xfail(strict=True, reason='with the default 10 N m/rad spring the speed peaks at '
-                   '0.55 Hz (0.33 m/s) and falls to 0.29 at 0.65 Hz: the foil stalls earlier')
 def test_head_wave_speed_peaks_between_0_6_and_0_75_hz():
     """Fig. 5.1, zeta0 = 0.06 m."""
     freqs = [0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8]

@@ -42,7 +42,8 @@ SCHEMA: dict[str, Any] = {
         'depth_m': float, 'chord_m': float, 'span_m': float, 'mass_kg': float,
         'pivot_position': float, 'cg_from_pivot_m': float, 'pitch_inertia_kg_m2': float,
         'spring_constant_nm_per_rad': float, 'pitch_damping_nm_s_per_rad': float,
-        'heave_spring_n_per_m': float, 'lift_deficiency': str, 'finite_span': bool,
+        'heave_spring_n_per_m': float, 'lift_deficiency': str, 'lift_direction': str,
+        'finite_span': bool,
     },
     'foils': '*',
     'pto': {

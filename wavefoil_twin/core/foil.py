@@ -14,8 +14,10 @@ speed through the water, v_f = w_w - z'_f the upward flow relative to it (eq. 3.
 
 Forces: Theodorsen's non-circulatory lift and moment (eq. 3.37-3.38), circulatory lift from the
 3/4-chord downwash with |C(k)| and the finite-span factor AR/(AR+2) (eq. 3.42-3.45) acting at the
-quarter chord and normal to the relative flow, profile drag from the NACA 0012 table plus
-Prandtl's induced drag along the flow (eq. 3.35-3.36), and the foil's own inertia (eq. 3.39-3.41).
+quarter chord and normal to the chord line (resolved with beta as in eq. 3.48-3.49, so a foil held
+near zero pitch turns its lift into heave force, not thrust; thesis 6.4.1), profile drag from the
+NACA 0012 table at the quarter-chord angle of attack plus Prandtl's induced drag along the
+quarter-chord relative flow (eq. 3.32-3.36), and the foil's own inertia (eq. 3.39-3.41).
 """
 from __future__ import annotations
 
@@ -53,6 +55,8 @@ class FoilParams:
     pitch_damping_nm_s_per_rad: float = 0.0
     heave_spring_n_per_m: float = 1000.0     # k_z of the relative-heave restoring spring
     lift_deficiency: str = 'theodorsen'      # 'theodorsen': |C(k)| (thesis), 'steady': C = 1
+    lift_direction: str = 'chord'            # 'chord': normal to the chord (eq. 3.48-3.49),
+    #                                          'flow': normal to the quarter-chord flow
     finite_span: bool = True
     rho_kg_m3: float = 1000.0
 
@@ -73,6 +77,9 @@ class FoilParams:
         if self.lift_deficiency not in ('theodorsen', 'steady'):
             raise TwinConfigError("foil.lift_deficiency must be 'theodorsen' or 'steady', got "
                                   f'{self.lift_deficiency!r}')
+        if self.lift_direction not in ('chord', 'flow'):
+            raise TwinConfigError("foil.lift_direction must be 'chord' or 'flow', got "
+                                  f'{self.lift_direction!r}')
         if not math.isfinite(self.x_m):
             raise TwinConfigError(f'foil.x_m must be finite, got {self.x_m!r}')
 
@@ -135,6 +142,7 @@ class FoilStepper:
                         c['w34'], c['half_rho_cs'], c['pi_ar'], params.x_m, params.depth_m,
                         params.spring_constant_nm_per_rad, params.pitch_damping_nm_s_per_rad,
                         params.heave_spring_n_per_m)
+        self._lift_on_chord = params.lift_direction == 'chord'
         self.pitch_rigid = math.sqrt(params.spring_constant_nm_per_rad / self._c['J']) > \
             RIGID_PITCH_OMEGA_RAD_S
 
@@ -179,14 +187,24 @@ class FoilStepper:
         # the thesis' use of the forward speed U in eq. 3.37-3.45 implies.
         un = uf if uf > 0.0 else 0.0
         w34 = vf - un * beta - w34_arm * betad                       # 3/4-chord downwash
-        V = math.hypot(uf, vf)
+        # the quasi-steady flow speed and angle of attack are taken at the quarter chord
+        # (eq. 3.32, second form: v_f + c/4 (1 + 2a) theta'; qarm = -c/4 (1 + 2a))
+        vq = vf - qarm * betad
+        V = math.hypot(uf, vq)
         lift = cabs * lift_k * un * w34                          # eq. 3.45
-        alpha = math.atan2(vf, uf) - beta                             # eq. 3.34
+        alpha = math.atan2(vq, uf) - beta                             # eq. 3.34
         if V > 1e-9:
             drag = (half_rho_cs * V * V * drag_coefficient(alpha)   # eq. 3.35
                     + lift * lift / (half_rho_cs * V * V * pi_ar))  # eq. 3.36
-            fx = (lift * vf - drag * uf) / V
-            fz = (lift * uf + drag * vf) / V
+            # drag along the quarter-chord relative flow (eq. 3.49's D cos(alpha_qs + beta));
+            # the thesis resolves lift normal to the chord line (eq. 3.48-3.49: L cos(beta),
+            # L sin(beta)), the textbook puts it normal to the flow
+            if self._lift_on_chord:
+                fx = lift * sb - drag * uf / V
+                fz = lift * cb + drag * vq / V
+            else:
+                fx = (lift * vq - drag * uf) / V
+                fz = (lift * uf + drag * vq) / V
         else:
             drag = fx = fz = 0.0
         rx, rz = -qarm * cb, qarm * sb                      # pivot -> 1/4 chord
