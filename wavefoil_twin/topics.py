@@ -199,7 +199,8 @@ def _foil() -> tuple[Template, ...]:
             F('pitch_accel_rad_s2', p + 'pitch_accel_rad_s2', 'rad/s^2', 'pitch acceleration'),
             F('relative_heave_accel_m_s2', p + 'relative_heave_accel_m_s2', 'm/s^2',
               'relative heave acceleration'),
-            F('lift_n', p + 'lift_n', 'N', 'lift, normal to the relative flow'),
+            F('lift_n', p + 'lift_n', 'N', 'circulatory lift, normal to the chord (to the '
+              'flow with foil.lift_direction: flow)'),
             F('drag_n', p + 'drag_n', 'N', 'drag, along the relative flow'),
             F('angle_of_attack_rad', p + 'angle_of_attack_rad', 'rad', 'angle of attack')),
             description='Foil {id} hydrodynamics (named scalars).'),
