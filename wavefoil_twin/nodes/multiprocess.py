@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import json
-import signal
-import threading
 import time
 from pathlib import Path
 from typing import Sequence
@@ -12,31 +10,11 @@ import yaml
 
 from wavefoil_twin.nodes.domain import graph_env
 from wavefoil_twin.nodes.factory import executable
+from wavefoil_twin.nodes.runner import CaughtSignals
 from wavefoil_twin.nodes.supervisor import spawn, stop_all, tail
 from wavefoil_twin.topics import node_name
 
 PACKAGE_ROOT = str(Path(__file__).resolve().parents[2])
-
-
-class _Stop:
-    """SIGINT/SIGTERM to the launcher: remember it, let the loop shut the graph down."""
-
-    def __init__(self) -> None:
-        self.signal: str | None = None
-        self._old = {}
-
-    def __enter__(self):
-        if threading.current_thread() is threading.main_thread():
-            for sig in (signal.SIGINT, signal.SIGTERM):
-                self._old[sig] = signal.signal(sig, self._handle)
-        return self
-
-    def _handle(self, signum, frame) -> None:
-        self.signal = signal.Signals(signum).name
-
-    def __exit__(self, *exc) -> None:
-        for sig, old in self._old.items():
-            signal.signal(sig, old)
 
 
 def _read_json(path: Path) -> dict | None:
@@ -71,7 +49,7 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
     env['PYTHONPATH'] = PACKAGE_ROOT + (':' + env['PYTHONPATH'] if env.get('PYTHONPATH') else '')
     env.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '0')
     children, error = [], None
-    with _Stop() as signals:
+    with CaughtSignals() as signals:
         try:
             for name, module, _ in plan:
                 children.append(spawn(name, module, ['-r', f'__node:={name}', '--params-file',
@@ -79,8 +57,8 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
             clock_child = children[-1]
             deadline = None if max_wall_s is None else time.monotonic() + max_wall_s
             while error is None:
-                if signals.signal:
-                    error = f'interrupted by {signals.signal}'
+                if signals.received:
+                    error = f'interrupted by {signals.received}'
                 elif stop is not None and stop.is_set():
                     error = 'stopped by the caller'
                 elif clock_child.poll() is not None:

@@ -40,11 +40,12 @@ def events_executor(context=None) -> EventsExecutor:
             sys.stderr = saved
 
 
-class _Signals:
-    """Remember SIGINT/SIGTERM (main thread only) so the spin loop can end cleanly."""
+class CaughtSignals:
+    """Remember SIGINT/SIGTERM (main thread only) so a loop can end cleanly; `received` is the
+    signal's name, e.g. 'SIGTERM'."""
 
     def __init__(self) -> None:
-        self.received: int | None = None
+        self.received: str | None = None
         self._old: dict = {}
 
     def __enter__(self):
@@ -54,7 +55,7 @@ class _Signals:
         return self
 
     def _handle(self, signum, frame) -> None:
-        self.received = signum
+        self.received = signal.Signals(signum).name
 
     def __exit__(self, *exc) -> None:
         for sig, old in self._old.items():
@@ -69,7 +70,7 @@ def run_node(factory: Callable[[], object], args=None) -> int:
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node, executor = None, None
     code = 0
-    with _Signals() as signals:
+    with CaughtSignals() as signals:
         try:
             node = factory()
             executor = events_executor()
