@@ -56,6 +56,7 @@ class StripTheory:
         moments = np.stack([w, w * xi, w * xi ** 2])  # (3, n_stations)
         self.xi_transom = float(xi[0])
         self._radiation = np.hstack([a3 @ moments.T, b3 @ moments.T, a3[:, :1], b3[:, :1]])
+        self._radiation_rows = self._radiation.tolist()  # per-step interpolation on floats
         self._grid = self.omega_grid.tolist()
         self._log_grid = np.log(self.omega_grid)
         self.clamped_count = 0
@@ -83,8 +84,9 @@ class StripTheory:
     def radiation(self, omega_e: float, speed_m_s: float) -> Radiation:
         """Global coefficients at encounter frequency omega_e [rad/s] and speed U [m/s]."""
         i, f = self._row_index(omega_e)
-        r = self._radiation[i] * (1.0 - f) + self._radiation[i + 1] * f
-        return radiation_from_sums(r.tolist(), min(max(omega_e, self._grid[0]), self._grid[-1]),
+        g = 1.0 - f
+        r = [a * g + b * f for a, b in zip(self._radiation_rows[i], self._radiation_rows[i + 1])]
+        return radiation_from_sums(r, min(max(omega_e, self._grid[0]), self._grid[-1]),
                                    speed_m_s, self.xi_transom)
 
     def sectional_at(self, omega_e: float) -> tuple[np.ndarray, np.ndarray]:
