@@ -11,8 +11,13 @@ from wavefoil_twin.config import load_config
 from wavefoil_twin.model import build_vessel
 from wavefoil_twin.runs import simulate
 
+# The tank set-up of section 4.6: hull restrained at the carriage. The thesis does not say which
+# foil pitch spring was fitted for these tests; we use its stiffest calibrated setting, 40 N m/rad
+# (Table 6.1). On the free-running 10 N m/rad spring a leading-edge foil at zero speed feathers
+# above sqrt(k_theta / J) = 0.6 Hz: its heave-pitch mode stays below that, the power peaks at
+# 0.6 Hz and the aft foil moves as much as the forward one, unlike the tank's "sea anchor" (4.6.2).
 RESTRAINED = ('hull.surge=locked', 'control.mode=recovery', 'simulation.duration_s=40',
-              'simulation.settle_s=20')
+              'simulation.settle_s=20', 'foil.spring_constant_nm_per_rad=40')
 
 
 @functools.lru_cache(maxsize=None)
@@ -35,9 +40,8 @@ def test_power_grows_with_wave_amplitude_squared(f_hz):
     assert ratio == pytest.approx(2.25, rel=0.15)
 
 
-@pytest.mark.xfail(strict=True, reason='measured peak at 0.6 Hz (0.26 W; 0.18 W at 0.8 Hz): the '
-                   'restrained hull heaves most near 0.6 Hz in the model')
 def test_restrained_power_peaks_between_0_7_and_0_9_hz():
+    """Sections 4.6.2 and 5.1: the power peaks about the hull's resonance (model: 0.7 Hz)."""
     freqs = [0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
     powers = [total_power(restrained(f, 0.06)) for f in freqs]
     assert 0.7 <= freqs[int(np.argmax(powers))] <= 0.9
@@ -50,9 +54,8 @@ def test_aft_relative_heave_about_half_the_forward_in_large_waves():
     assert 0.4 <= ratio <= 0.7
 
 
-@pytest.mark.xfail(strict=True, reason='measured 0.93 at 0.7 Hz, zeta0 = 0.09 m: in small waves '
-                   'the modelled hull pitch leaves the aft foil almost the forward foil\'s motion')
 def test_aft_relative_heave_about_half_the_forward_in_tank_waves():
+    """Section 4.6.2, Fig. 4.41: zeta0 = 0.09 m, 0.7 Hz."""
     foils = restrained(0.7, 0.09)['foils']
     ratio = foils['aft']['relative_heave_amplitude_m'] / foils['fwd']['relative_heave_amplitude_m']
     assert 0.4 <= ratio <= 0.7
@@ -63,8 +66,11 @@ def test_large_wave_power_with_friction_is_of_the_thesis_order():
     assert 2.0 <= total_power(restrained(0.8, 0.3)) <= 8.0
 
 
-@pytest.mark.xfail(strict=True, reason='measured 5.7 W without friction against 4.0 W with it: '
-                   'the generator damping (247 N s/m at 0.47 ohm) dominates the 100 N s/m')
+@pytest.mark.xfail(strict=True, reason='measured 7.6 W without friction against 5.6 W with it '
+                   '(x1.36): the foil\'s own drag and the 247 N s/m generator damping dominate the '
+                   '100 N s/m. A generator weak enough for friction to dominate cannot, through '
+                   'its load resistance, reach the damping range of the Fig. 5.13 controller '
+                   '(c_max / c(0.47 ohm) = (R_i + 0.47) / (R_i + R_min))')
 def test_removing_friction_multiplies_the_power():
     """Section 5.1: up to about 20 W without friction."""
     with_friction = total_power(restrained(0.8, 0.3))

@@ -232,7 +232,8 @@ def test_stepper_counts_clipped_commands():
         load = out['pto.fwd.load_resistance_ohm']
         assert load == load_for_damping_ohm(DEFAULT, cmd)
         assert out['pto.fwd.generator_damping_n_s_m'] == equivalent_damping_n_s_m(DEFAULT, load)
-    assert equivalent_damping_n_s_m(DEFAULT, 0.47) == pytest.approx(247.015, rel=1e-5)
+    # 3 e_c^2 / (2 eta_g (R_i + R_L)) = 3 * 15.12^2 / (2 * 0.4 * 3.47)
+    assert equivalent_damping_n_s_m(DEFAULT, 0.47) == pytest.approx(247.0617, rel=1e-5)
 
 
 # --- 5. Configuration errors ----------------------------------------------------------------

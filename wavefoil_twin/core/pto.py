@@ -99,11 +99,15 @@ class PtoParams:
     Parameters
     ----------
     emf_constant_v_s_per_m : float
-        e_c, phase EMF amplitude per unit relative heave rate in V/(m/s), > 0. Default 20: the
-        low end of a small tubular motor's back-EMF constant (force constant 1.5 e_c = 30 N per
-        peak ampere); with the default resistances it gives c_pto = 247 N s/m at 0.47 ohm, within
-        a small factor of the 100 N s/m friction that the thesis found changed the tank response
-        considerably (section 4.6.3), which a much larger e_c would contradict.
+        e_c, phase EMF amplitude per unit relative heave rate in V/(m/s), > 0. Default 15.12: the
+        low end of a small tubular motor's back-EMF constant (force constant 1.5 e_c = 23 N per
+        peak ampere). With generator_efficiency 0.4 and the default resistances it gives
+        c_pto = 247 N s/m at 0.47 ohm, within a small factor of the 100 N s/m friction that the
+        thesis found changed the tank response considerably (section 4.6.3), which a much larger
+        e_c would contradict. Calibrated, with generator_efficiency, to the restrained mean power
+        of thesis 5.1 (4 W at 0.3 m, 0.8 Hz; the model gives 5.6 W) while c_pto, and so the
+        achievable damping range of the speed controller, stays where it was calibrated against
+        the speed-power trade-off of Fig. 5.13.
     pole_width_m : float
         w_p, length of one electrical cycle of the magnet rod in m, > 0. Default 0.03: a few cm,
         the order of a pole-pair pitch for an 11 mm rod; it sets the EMF's commutation frequency
@@ -121,8 +125,9 @@ class PtoParams:
         R_L used when no damping is commanded, ohm, in [min, max]. Default 0.47 (thesis 4.6.1).
     generator_efficiency : float
         eta_g in (0, 1]: electromagnetic power / mechanical power (eddy, hysteresis and other
-        losses not in R_i). Default 0.7: a linear drive run backwards as a generator; with the
-        winding loss the load receives 0.7 * 0.135 = 9.5 % of the mechanical work at 0.47 ohm.
+        losses not in R_i). Default 0.4: a linear servo drive run backwards as a generator,
+        which the thesis calls inefficient (4.6.1); with the winding loss the load receives
+        0.4 * 0.135 = 5.4 % of the mechanical work at 0.47 ohm. Calibrated with e_c (above).
     friction_damping_n_s_m : float
         c_f, mechanical friction damping in N s/m, >= 0. Default 100 (thesis 4.6.3, 5.1).
     min_load_resistance_ohm, max_load_resistance_ohm : float
@@ -132,12 +137,12 @@ class PtoParams:
         damping is 37.3-276.5 N s/m.
     """
 
-    emf_constant_v_s_per_m: float = 20.0
+    emf_constant_v_s_per_m: float = 15.12
     pole_width_m: float = 0.03
     internal_resistance_ohm: float = 3.0
     inductance_h: float = 2.0e-3
     load_resistance_ohm: float = 0.47
-    generator_efficiency: float = 0.7
+    generator_efficiency: float = 0.4
     friction_damping_n_s_m: float = 100.0
     min_load_resistance_ohm: float = 0.1
     max_load_resistance_ohm: float = 20.0
