@@ -178,26 +178,45 @@ def graph_command(args: argparse.Namespace) -> int:
     return 0
 
 
+GOAL_REAL_TIME_FACTOR = {'single': 10.0, 'processes': 1.5}   # issue #3, on the 2-core machine
+
+
 def bench_graph(config: str = 'config/fleur.yaml', duration_s: float = 5.0, dt_s: float = 0.01,
-                out=sys.stdout) -> dict:
-    """Lockstep real-time factor at dt 0.01 for both layouts and the recorder's bytes/s."""
+                repeats: int = 3, out=sys.stdout) -> dict:
+    """Lockstep real-time factor at dt 0.01 for both layouts (best of ``repeats``, as
+    `bench engine`; the median is printed too) and the recorder's bytes/s."""
     results = {}
     with tempfile.TemporaryDirectory(prefix='wavefoil_bench_') as tmp:
         for layout in ('single', 'processes'):
-            s = run_graph(config, layout=layout, duration_s=duration_s, dt_s=dt_s,
-                          bag_dir=Path(tmp) / layout, run_dir=Path(tmp) / f'{layout}.run')
-            rec = s['recorder'] or {}
-            bps = rec.get('bytes', 0) / s['wall_s'] if s['wall_s'] else 0.0
-            results[layout] = {'real_time_factor': s['real_time_factor'],
-                               'ms_per_step': 1e3 * s['wall_s'] / max(s['steps'], 1),
+            runs = []
+            for i in range(repeats):
+                s = run_graph(config, layout=layout, duration_s=duration_s, dt_s=dt_s,
+                              bag_dir=Path(tmp) / f'{layout}{i}',
+                              run_dir=Path(tmp) / f'{layout}{i}.run')
+                if s['error']:
+                    print(f'{layout:9s}: ERROR {s["error"]}', file=out)
+                    break
+                runs.append(s)
+            if not runs:
+                results[layout] = {'error': s['error']}
+                continue
+            best = max(runs, key=lambda r: r['real_time_factor'])
+            median = sorted(r['real_time_factor'] for r in runs)[len(runs) // 2]
+            rec = best['recorder'] or {}
+            bps = rec.get('bytes', 0) / best['wall_s'] if best['wall_s'] else 0.0
+            results[layout] = {'real_time_factor': best['real_time_factor'],
+                               'median_real_time_factor': median,
+                               'ms_per_step': 1e3 * best['wall_s'] / max(best['steps'], 1),
                                'recorder_bytes_per_s': bps,
                                'recorder_bytes_per_sim_s': rec.get('bytes', 0) / duration_s,
-                               'error': s['error']}
+                               'error': None}
             r = results[layout]
-            print(f"{layout:9s}: x{r['real_time_factor']:.2f} real time "
-                  f"({r['ms_per_step']:.2f} ms/step), recorder {bps / 1e3:.0f} kB/s wall "
-                  f"({r['recorder_bytes_per_sim_s'] / 1e3:.0f} kB per sim s)"
-                  f"{'  ERROR ' + s['error'] if s['error'] else ''}", file=out)
+            goal = GOAL_REAL_TIME_FACTOR[layout]
+            print(f"{layout:9s}: x{r['real_time_factor']:.2f} real time (goal {goal:g}x: ratio "
+                  f"{r['real_time_factor'] / goal:.2f}; {r['ms_per_step']:.2f} ms/step; median "
+                  f"of {len(runs)} x{median:.2f}), "
+                  f"recorder {bps / 1e3:.0f} kB/s wall "
+                  f"({r['recorder_bytes_per_sim_s'] / 1e3:.0f} kB per sim s)", file=out)
     return results
 
 
