@@ -69,8 +69,8 @@ def test_large_wave_power_with_friction_is_of_the_thesis_order():
 @pytest.mark.xfail(strict=True, reason='measured 7.6 W without friction against 5.6 W with it '
                    '(x1.36): the foil\'s own drag (the "sea anchor" of 4.6.2) and the 247 N s/m '
                    'generator damping dominate the 100 N s/m; even a generator of 40 N s/m '
-                   '(e_c = 8 V s/m) gives only x1.44, and a weaker one could not reach the damping '
-                   'range of the Fig. 5.13 controller through its load resistance')
+                   '(e_c = 6.05 V s/m) gives only x1.38, and a weaker one could not reach the '
+                   'damping range of the Fig. 5.13 controller through its load resistance')
 def test_removing_friction_multiplies_the_power():
     """Section 5.1: up to about 20 W without friction."""
     with_friction = total_power(restrained(0.8, 0.3))
