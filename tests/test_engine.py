@@ -90,3 +90,16 @@ def test_bad_input_exits_2_naming_key_value_and_range(capsys, args, match):
     assert err.startswith('wavefoil-twin: error: ')
     import re
     assert re.search(match, err), err
+
+
+def test_cli_output_into_a_closed_pipe_ends_quietly():
+    """`wavefoil-twin ... | head`: no traceback when the reader goes away (the table here is
+    larger than a pipe buffer, so the writer does meet the closed pipe)."""
+    import subprocess
+    import sys
+    ratios = ','.join(f'{0.5 + 0.001 * i:.3f}' for i in range(3000))
+    cmd = (f'{sys.executable} -m wavefoil_twin.cli rao fleur --speed 0.3 --heading head '
+           f'--lambda-over-l {ratios} | head -n 1')
+    r = subprocess.run(['bash', '-c', cmd], capture_output=True, text=True, timeout=120)
+    assert r.stdout.count('\n') == 1
+    assert 'Traceback' not in r.stderr and 'BrokenPipe' not in r.stderr

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -325,6 +326,11 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print('wavefoil-twin: interrupted', file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader of stdout went away (`... | head`): stop quietly, as Unix tools do
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
 
 
 if __name__ == '__main__':
