@@ -1,8 +1,8 @@
 """The jazzy main() skeleton shared by every node executable, on an EventsExecutor.
 
-Why EventsExecutor and a spin_once loop: measured here, a lockstep step through six worker
-processes costs several times less with rclpy's EventsExecutor than with the
-SingleThreadedExecutor, but in a process of its own it neither wakes for rclpy's SIGINT/SIGTERM
+Why EventsExecutor and a spin_once loop: measured here, a FLEUR lockstep step through the worker
+processes took 10.1 ms with the SingleThreadedExecutor and 3.6-4.4 ms with rclpy's
+EventsExecutor, but in a process of its own that executor neither wakes for rclpy's SIGINT/SIGTERM
 handler nor returns from an untimed spin_until_future_complete (it busy-waits). So signals are
 caught in Python and the executor is spun in bounded slices that check them.
 """
