@@ -116,6 +116,7 @@ class BagWriter:
         self._specs: dict[str, TopicSpec] = {}
         self._classes: dict[str, type] = {}
         self._connections: dict[str, Any] = {}
+        self._writers: dict[str, Callable[[int, bytes], None]] = {}   # write_serialized's
         self._writer: Writer | None = None
         for spec in topics:
             self.add_topic(spec)
@@ -168,6 +169,7 @@ class BagWriter:
     def close(self) -> None:
         """Finish the MCAP file and write metadata.yaml; a no-op when not open."""
         writer, self._writer = self._writer, None
+        self._writers.clear()
         if writer is not None:
             writer.close()
 
@@ -193,7 +195,8 @@ class BagWriter:
         The bytes are stored as canonical_cdr() of them (exact length, zero padding), unless the
         caller vouches that they are canonical already (``canonical=True``: no re-encoding).
         """
-        write = self.canonical_writer(topic)
+        write = self._writers.get(topic) or self._writers.setdefault(
+            topic, self.canonical_writer(topic))
         if not canonical:
             try:
                 data = canonical_cdr(self._specs[topic].type_name, data)

@@ -34,11 +34,6 @@ GEOMETRY_SLOTS = {
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 
 
-def split_ns(stamp_ns: int) -> tuple[int, int]:
-    """(sec, nanosec) of a non-negative stamp in ns."""
-    return divmod(stamp_ns, 1_000_000_000)
-
-
 class _Builder:
     """Accumulates a struct format for one message layout, tracking CDR alignment."""
 

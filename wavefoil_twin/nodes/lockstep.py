@@ -69,11 +69,13 @@ class LockstepNode(Node):
                                          self._input_callback(s.name, codec),
                                          qos.BY_NAME[s.qos], raw=True)
         self.create_subscription(Clock, CLOCK_TOPIC, self._on_tick, qos.CLOCK, raw=True)
-        # The node's clock follows the ticks (what use_sim_time does), set directly: cheaper than
-        # a TimeSource subscribing to /clock a second time.
+        # The node's clock follows the ticks (what use_sim_time gives a node). The TimeSource only
+        # switches ROS time on; each tick sets the time directly, with no second /clock
+        # subscription and no Clock message built per tick.
         self._sim_time = TimeSource()
         self._sim_time.ros_time_is_active = True
-        self._sim_time.attach_clock(self.get_clock())
+        self._ros_clock = self.get_clock()
+        self._sim_time.attach_clock(self._ros_clock)
         self.get_logger().debug(f'{stepper_name}: inputs {sorted(inputs)}, '
                                 f'outputs {[s.name for s in mine]}')
 
@@ -120,8 +122,8 @@ class LockstepNode(Node):
     def _on_tick(self, data: bytes) -> None:
         if self.failed is None:
             stamp = cdr.stamp_ns(data)
-            self.get_clock().set_ros_time_override(Time(nanoseconds=stamp,
-                                                        clock_type=ClockType.ROS_TIME))
+            self._ros_clock.set_ros_time_override(Time(nanoseconds=stamp,
+                                                       clock_type=ClockType.ROS_TIME))
             self._run(self.core.on_tick, stamp)
 
     def _run(self, fn, *args) -> None:

@@ -108,11 +108,11 @@ def build(config_file: str = '', overrides: Sequence[str] = ()) -> list:
     return steppers
 
 
-class _Slow:
-    """Wraps a stepper so each step takes at least slow_s of wall time (late-input tests)."""
+class _Wrapped:
+    """A stepper that behaves as `inner` except where a subclass changes `step`."""
 
-    def __init__(self, inner, slow_s):
-        self._inner, self._slow = inner, slow_s
+    def __init__(self, inner):
+        self._inner = inner
         self.name, self.input_signals = inner.name, inner.input_signals
         self.output_signals = inner.output_signals
 
@@ -120,22 +120,29 @@ class _Slow:
         return self._inner.initial_outputs()
 
     def step(self, t_s, dt_s, inputs):
-        time.sleep(self._slow)
         return self._inner.step(t_s, dt_s, inputs)
 
 
-class _Failing:
-    """Wraps a stepper so it raises at a given time (supervision tests)."""
+class _Slow(_Wrapped):
+    """Each step takes at least slow_s of wall time (late-input tests)."""
+
+    def __init__(self, inner, slow_s):
+        super().__init__(inner)
+        self._slow = slow_s
+
+    def step(self, t_s, dt_s, inputs):
+        time.sleep(self._slow)
+        return super().step(t_s, dt_s, inputs)
+
+
+class _Failing(_Wrapped):
+    """Raises at a given time (supervision tests)."""
 
     def __init__(self, inner, at_s):
-        self._inner, self._at = inner, at_s
-        self.name, self.input_signals = inner.name, inner.input_signals
-        self.output_signals = inner.output_signals
-
-    def initial_outputs(self):
-        return self._inner.initial_outputs()
+        super().__init__(inner)
+        self._at = at_s
 
     def step(self, t_s, dt_s, inputs):
         if t_s >= self._at:
             raise RuntimeError(f'{self.name}: injected failure at t={t_s:.3f} s')
-        return self._inner.step(t_s, dt_s, inputs)
+        return super().step(t_s, dt_s, inputs)
