@@ -81,3 +81,18 @@ def test_plots_are_written_headless_and_have_content(report):
         assert img[..., :3].std() > 0.05                       # not a blank canvas
     rows = (out / 'timeseries.csv').read_text().splitlines()
     assert rows[0].startswith('t_s,') and len(rows) == 1 + 401  # t = 0 and every 0.02 s
+
+
+@pytest.mark.parametrize('target, settled, expected', [
+    (None, 0.30, ''),
+    (0.37, 0.39, ''),                                   # within 10 %
+    (0.0, 0.015, ''),                                   # within the 0.02 m/s floor
+    (0.0, 0.272, 'setpoint 0.000 m/s NOT reached (+0.272 m/s'),
+    (0.40, 0.30, 'setpoint 0.400 m/s NOT reached (-0.100 m/s)'),
+])
+def test_a_missed_speed_setpoint_is_said(target, settled, expected):
+    from wavefoil_twin.report import setpoint_note
+    command = {'mode': 'hybrid'} if target is None else {'mode': 'hybrid',
+                                                          'speed_setpoint_m_s': target}
+    note = setpoint_note({'command': command, 'mean_speed_settled_m_s': settled})
+    assert (expected in note) if expected else note == ''

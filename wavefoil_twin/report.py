@@ -376,6 +376,20 @@ def _scaled(rec: 'LegRecord', k: float):
     return replace(rec, t_start_s=rec.t_start_s / k, t_end_s=rec.t_end_s / k)
 
 
+def setpoint_note(leg: Mapping) -> str:
+    """'' when a leg's settled speed holds its speed setpoint (within 10 %, at least 0.02 m/s),
+    else a short note saying by how much it missed; '' for legs without a setpoint."""
+    target = leg['command'].get('speed_setpoint_m_s')
+    if target is None:
+        return ''
+    miss = leg['mean_speed_settled_m_s'] - target
+    if abs(miss) <= max(0.1 * target, 0.02):
+        return ''
+    return (f'; setpoint {target:.3f} m/s NOT reached ({miss:+.3f} m/s: the generator damping '
+            'range cannot slow the vessel further)' if miss > 0 else
+            f'; setpoint {target:.3f} m/s NOT reached ({miss:+.3f} m/s)')
+
+
 def format_summary(summary: Mapping) -> str:
     """Lines for the terminal: one per leg, then the totals."""
     lines = [f"mission {summary['mission']!r} on {summary['vessel']}: "
@@ -391,7 +405,8 @@ def format_summary(summary: Mapping) -> str:
                      f"{leg['command']['label']}: U {leg['mean_speed_m_s']:.3f} m/s "
                      f"(settled {leg['mean_speed_settled_m_s']:.3f}), "
                      f"{leg['distance_m']:.1f} m, P {leg['mean_power_w']:.3f} W, "
-                     f"E {leg['energy_j']:.1f} J" + ('' if leg['complete'] else ' (partial)'))
+                     f"E {leg['energy_j']:.1f} J" + setpoint_note(leg)
+                     + ('' if leg['complete'] else ' (partial)'))
     tot = summary['totals']
     lines.append(f"  total: {tot['sim_time_s']:.0f} s sim, {tot['distance_m']:.1f} m, mean "
                  f"{tot['mean_speed_m_s']:.3f} m/s, energy {tot['energy_j']:.1f} J "
