@@ -345,3 +345,42 @@ def test_unfinished_mcap_streams_its_complete_records(bag):
     assert sorted(iter_raw(bag)) == sorted(full)
     mcap_file.write_bytes(data[:summary_start // 2])   # inside the chunk: nothing complete
     assert list(iter_raw(bag)) == []
+
+
+@pytest.mark.parametrize('mode', ['NONE', 'STORAGE', 'MESSAGE'])
+def test_appender_writes_what_rosbags_writes(tmp_path, mode):
+    """The recorder's fast path (wavefoil_twin.mcap_append) gives rosbags' own bytes and metadata,
+    over several chunks (> 1 MiB each), out-of-order stamps and per-message compression (where
+    it falls back to rosbags' write)."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+
+    from wavefoil_twin.bags import _typestore
+    from wavefoil_twin.mcap_append import appender
+    payloads = {t.name: serialize_message(m) for t, m in zip(TOPICS[:3], (
+        Clock(), TwistStamped(), WrenchStamped()))}
+    stamps = [k * DT_NS for k in range(1, 12_001)] + [5, 3 * DT_NS + 1]
+    files = []
+    for name, fast in (('stock', False), ('fast', True)):
+        path = tmp_path / name / 'run'
+        path.parent.mkdir()
+        writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+        if mode != 'NONE':
+            writer.set_compression(CompressionMode[mode], CompressionFormat.ZSTD)
+        writer.open()
+        conns = [writer.add_connection(t.name, t.type_name, typestore=_typestore())
+                 for t in TOPICS[:3]]
+        writes = [(appender(writer, c) if fast else
+                   (lambda ts, d, c=c, w=writer: w.write(c, ts, d)), payloads[c.topic])
+                  for c in conns]
+        for ts in stamps:
+            for write, data in writes:
+                write(ts, data)
+        writer.close()
+        files.append(sorted((p.name, p.read_bytes()) for p in path.iterdir()))
+    assert files[0] == files[1]
+    if mode == 'NONE':
+        assert len(dict(files[0])['run.mcap']) > 2 * 2**20
+    with AnyReader([tmp_path / 'fast' / 'run']) as reader:
+        assert reader.message_count == 3 * len(stamps)
+        assert reader.duration == (stamps[-3] - 5) + 1

@@ -32,6 +32,8 @@ from rosbags.interfaces import (
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
+from wavefoil_twin.mcap_append import appender
+
 try:
     from rosidl_runtime_py.utilities import get_message
 except ImportError:  # rosidl_runtime_py has no pip wheel; this is the same lookup
@@ -213,14 +215,14 @@ class BagWriter:
             raise RuntimeError(f'bag {self.path} is not open')
         if topic not in self._connections:
             raise KeyError(f'topic {topic!r} was not added; have {sorted(self._connections)}')
-        connection, append = self._connections[topic], self._writer.write
+        append = appender(self._writer, self._connections[topic])
 
         def write(stamp_ns: int, data: bytes) -> None:
             if stamp_ns < 0:
                 raise ValueError(f'{topic}: negative stamp {stamp_ns} ns')
             if self._writer is None:
                 raise RuntimeError(f'bag {self.path} is not open')
-            append(connection, stamp_ns, data)
+            append(stamp_ns, data)
             self.message_count += 1
             self.bytes_written += len(data)
         return write

@@ -8,12 +8,14 @@ from __future__ import annotations
 import importlib
 import json
 from pathlib import Path
-from typing import Sequence
+from typing import Callable, Sequence
 
+from rclpy.clock import Clock as RosClock
 from rclpy.clock_type import ClockType
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 from rclpy.task import Future
-from rclpy.time import Time
 from rclpy.time_source import TimeSource
 from rosgraph_msgs.msg import Clock
 
@@ -32,6 +34,23 @@ def message_class(type_name: str) -> type:
         pkg, kind, name = type_name.split('/')
         _CLASSES[type_name] = getattr(importlib.import_module(f'{pkg}.{kind}'), name)
     return _CLASSES[type_name]
+
+
+# A lockstep step publishes 28 messages and sets 7 node clocks in one process (bench graph), so
+# the two calls below skip the per-call checks of rclpy's wrappers (Publisher.publish's type
+# dispatch and use guard: 0.7 of its 1.3 us; Time() and Clock.set_ros_time_override: 1.2 of
+# 1.8 us). Both raise RCLError once their node is destroyed, as the wrappers do.
+
+def raw_publisher(publisher: Publisher) -> Callable[[bytes], None]:
+    """publish(data): send CDR bytes on ``publisher`` (what Publisher.publish does for bytes)."""
+    return publisher.handle.publish_raw
+
+
+def sim_time_setter(clock: RosClock) -> Callable[[int], None]:
+    """set(stamp_ns): the ROS time a ROS_TIME ``clock`` with its override active reports."""
+    override, time_point, ros_time = (clock.handle.set_ros_time_override,
+                                      _rclpy.rcl_time_point_t, ClockType.ROS_TIME)
+    return lambda stamp_ns: override(time_point(stamp_ns, ros_time))
 
 
 class LockstepNode(Node):
@@ -60,8 +79,8 @@ class LockstepNode(Node):
                 for k, v in st.initial_outputs().items() if k in needed} if realtime else None
         self.core = LockstepCore(self.stepper, self.get_parameter('dt_s').value, inputs,
                                  realtime=realtime, held=held)
-        self._out = [(TopicCodec(s), self.create_publisher(message_class(s.type_name), s.name,
-                                                           qos.BY_NAME[s.qos])) for s in mine]
+        self._out = [(TopicCodec(s), raw_publisher(self.create_publisher(
+            message_class(s.type_name), s.name, qos.BY_NAME[s.qos]))) for s in mine]
         for s in specs:
             if s.name in inputs:
                 codec = TopicCodec(s)
@@ -74,8 +93,8 @@ class LockstepNode(Node):
         # subscription and no Clock message built per tick.
         self._sim_time = TimeSource()
         self._sim_time.ros_time_is_active = True
-        self._ros_clock = self.get_clock()
-        self._sim_time.attach_clock(self._ros_clock)
+        self._sim_time.attach_clock(self.get_clock())
+        self._set_time = sim_time_setter(self.get_clock())
         self.get_logger().debug(f'{stepper_name}: inputs {sorted(inputs)}, '
                                 f'outputs {[s.name for s in mine]}')
 
@@ -122,8 +141,7 @@ class LockstepNode(Node):
     def _on_tick(self, data: bytes) -> None:
         if self.failed is None:
             stamp = cdr.stamp_ns(data)
-            self._ros_clock.set_ros_time_override(Time(nanoseconds=stamp,
-                                                       clock_type=ClockType.ROS_TIME))
+            self._set_time(stamp)
             self._run(self.core.on_tick, stamp)
 
     def _run(self, fn, *args) -> None:
@@ -138,8 +156,8 @@ class LockstepNode(Node):
             return
         dt_ns = self.core.dt_ns
         for k, outputs in done:
-            for codec, pub in self._out:
-                pub.publish(codec.encode(k * dt_ns, outputs))
+            for codec, publish in self._out:
+                publish(codec.encode(k * dt_ns, outputs))
 
     def status(self) -> dict:
         """Late inputs per topic, steps done and error (for the run summary)."""

@@ -20,7 +20,7 @@ from wavefoil_twin import qos
 from wavefoil_twin.bags import BagWriter
 from wavefoil_twin.bags import TopicSpec as BagTopic
 from wavefoil_twin.nodes import cdr, params
-from wavefoil_twin.nodes.lockstep import message_class
+from wavefoil_twin.nodes.lockstep import message_class, raw_publisher
 from wavefoil_twin.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.nodes.runner import run_node
 from wavefoil_twin.topics import CLOCK_TOPIC, EXTRA_TOPICS, PROGRESS_TOPIC, build_topics
@@ -56,7 +56,8 @@ class RecorderNode(Node):
         self.progress = -1
         self._at_progress = len(self.lockstep_topics)  # topics whose latest == progress
         self.last_tick_ns = 0
-        self._progress_pub = self.create_publisher(Clock, PROGRESS_TOPIC, qos.LOCKSTEP)
+        self._publish_progress = raw_publisher(self.create_publisher(Clock, PROGRESS_TOPIC,
+                                                                     qos.LOCKSTEP))
         self._encoder = cdr.clock_encoder()
         stamped = set(self.lockstep_topics) | {CLOCK_TOPIC}
         for t, ty, q in bag_topics:
@@ -104,7 +105,7 @@ class RecorderNode(Node):
         self._at_progress = sum(1 for v in self.latest.values() if v == newest)
         if newest > self.progress:
             self.progress = newest
-            self._progress_pub.publish(self._encoder.encode(self.progress * self.dt_ns, ()))
+            self._publish_progress(self._encoder.encode(self.progress * self.dt_ns, ()))
 
     def status(self) -> dict:
         return {'node': self.get_name(), 'bag_path': str(self.bag_path),

@@ -17,7 +17,7 @@ from rosgraph_msgs.msg import Clock
 
 from wavefoil_twin import qos
 from wavefoil_twin.nodes import cdr, params
-from wavefoil_twin.nodes.lockstep import message_class
+from wavefoil_twin.nodes.lockstep import message_class, raw_publisher
 from wavefoil_twin.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.nodes.runner import run_node
 from wavefoil_twin.topics import CLOCK_TOPIC, PROGRESS_TOPIC, build_topics, node_name
@@ -72,7 +72,7 @@ class SimClockNode(Node):
         self.wall_first_step: float | None = None
         self.wall_end: float | None = None
         self._encoder = cdr.clock_encoder()
-        self._pub = self.create_publisher(Clock, CLOCK_TOPIC, qos.CLOCK)
+        self._publish = raw_publisher(self.create_publisher(Clock, CLOCK_TOPIC, qos.CLOCK))
         for name, topic in self.watch.items():
             spec = next(s for s in build_topics(all_steppers) if s.name == topic)
             self.create_subscription(message_class(spec.type_name), topic,
@@ -90,7 +90,7 @@ class SimClockNode(Node):
         # the barrier for tick n + 1, kept as a count so that each sample costs O(1)
         self._behind = sum(1 for name, k in self.seen.items() if k < n - self._window[name])
         self._last_tick = time.monotonic()
-        self._pub.publish(self._encoder.encode(n * self.dt_ns, ()))
+        self._publish(self._encoder.encode(n * self.dt_ns, ()))
 
     def _seen_callback(self, name: str):
         window = self._window[name]
