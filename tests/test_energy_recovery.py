@@ -67,12 +67,19 @@ def test_large_wave_power_with_friction_is_of_the_thesis_order():
 
 
 @pytest.mark.xfail(strict=True, reason='measured 7.6 W without friction against 5.6 W with it '
-                   '(x1.36): the foil\'s own drag (the "sea anchor" of 4.6.2) and the 247 N s/m '
-                   'generator damping dominate the 100 N s/m; even a generator of 40 N s/m '
-                   '(e_c = 6.05 V s/m) gives only x1.38, and a weaker one could not reach the '
-                   'damping range of the Fig. 5.13 controller through its load resistance')
+                   '(x1.36): the foil (5.2 kg, 41.5 kg added mass, so (m_f + m_a) omega = 235 '
+                   'N s/m at 0.8 Hz) largely follows the water, and the 247 N s/m generator '
+                   'with it, so the 100 N s/m friction is a small part of what limits h_e')
 def test_removing_friction_multiplies_the_power():
-    """Section 5.1: up to about 20 W without friction."""
+    """Section 5.1: up to about 20 W without friction.
+
+    Ratios measured with other physics switched off (probe scripts, same case): foil drag off
+    1.34, circulatory lift off 1.36, both off 1.30, rigid foil pitch 1.37, k_z 100-2000 N/m
+    1.54-1.23, hull motion prescribed from the friction run 1.31; everything at once (no lift,
+    no drag, prescribed hull, k_z tuned to 0.8 Hz, 37 N s/m generator) 2.28. A ratio near the
+    thesis' 5 needs the friction to dominate the relative heave's whole impedance, which a
+    0.23 m^2 plate's added mass alone does not allow at 0.8 Hz.
+    """
     with_friction = total_power(restrained(0.8, 0.3))
     without = total_power(restrained(0.8, 0.3, 'pto.friction_damping_n_s_m=0'))
     assert without >= 2.5 * with_friction
