@@ -384,3 +384,55 @@ def test_appender_writes_what_rosbags_writes(tmp_path, mode):
     with AnyReader([tmp_path / 'fast' / 'run']) as reader:
         assert reader.message_count == 3 * len(stamps)
         assert reader.duration == (stamps[-3] - 5) + 1
+
+
+def test_repair_keeps_every_closed_chunk_of_a_killed_writer(tmp_path):
+    """A writer killed mid-run leaves no summary and no metadata.yaml; bag_repair rewrites the
+    complete chunks as a finished bag with the same topics, types and QoS."""
+    import shutil
+
+    from wavefoil_twin.bag_repair import is_finished, repair
+    from wavefoil_twin.nodes.bag_series import iter_raw
+    full, killed = tmp_path / 'full', tmp_path / 'killed'
+    writer = BagWriter(full, TOPICS, chunk_bytes=256).open()
+    for k in range(200):
+        for topic, msg in messages(k).items():
+            writer.write(topic, k * DT_NS, msg)
+    killed.mkdir()
+    shutil.copy(full / 'full.mcap', killed / 'killed.mcap')   # the file as a kill leaves it
+    writer.close()
+    assert not is_finished(killed) and is_finished(full)
+    with pytest.raises(FileNotFoundError, match='metadata'):
+        bag_info(killed)
+    kept = repair(killed)
+    reference, recovered = list(iter_raw(full)), list(iter_raw(killed))
+    assert 0 < kept == len(recovered) < len(reference) == 5 * 200
+    # at most the open chunk is lost: 256 B of records of >= 43 B (a Clock), and the one that
+    # crossed the limit
+    assert len(reference) - kept <= 256 // 43 + 1
+    assert recovered == reference[:kept]
+    info, ref_info = bag_info(killed), bag_info(full)
+    assert [(t['name'], t['type'], t['qos']) for t in info['topics']] == [
+        (t['name'], t['type'], t['qos']) for t in ref_info['topics']]
+    metadata = yaml.safe_load((killed / 'metadata.yaml').read_text())
+    custom = metadata['rosbag2_bagfile_information']['custom_data']
+    assert custom['wavefoil_twin.time_base'] == 'sim' and 'wavefoil_twin.repaired' in custom
+    assert sorted(p.name for p in killed.iterdir()) == ['killed.mcap', 'metadata.yaml']
+    assert repair(killed) is None                  # finished now: left alone
+    assert list(iter_raw(killed)) == recovered
+
+
+def test_bag_repair_command(bag, capsys):
+    from wavefoil_twin import cli
+    (bag / 'metadata.yaml').unlink()               # as if the writer had been killed at close
+    assert cli.main(['bag', 'repair', str(bag)]) == 0
+    assert f'rewritten with the {1 + 5 * N} complete messages' in capsys.readouterr().out
+    assert bag_info(bag)['message_count'] == 1 + 5 * N
+    assert cli.main(['bag', 'repair', str(bag)]) == 0
+    assert 'finished already' in capsys.readouterr().out
+
+
+def test_repair_of_a_directory_without_mcap_says_so(tmp_path):
+    from wavefoil_twin.bag_repair import repair
+    with pytest.raises(FileNotFoundError, match='no .mcap file'):
+        repair(tmp_path)

@@ -12,6 +12,7 @@ import pytest
 
 from wavefoil_twin.bags import bag_info
 from wavefoil_twin.graph import run_graph
+from wavefoil_twin.nodes.recorder import CHUNK_BYTES
 from wavefoil_twin.nodes.supervisor import group_members
 
 TOY = 'wavefoil_twin.nodes.toy_model:build'
@@ -100,6 +101,29 @@ def test_a_killed_node_ends_the_run(tmp_path):
     assert not errors
     assert 'foil_fwd exited with code -9' in s['error']
     assert bag_info(tmp_path / 'bag')['message_count'] > 0
+    assert_clean(s, tmp_path / 'run')
+
+
+def test_a_killed_recorder_leaves_a_finished_bag(tmp_path):
+    """SIGKILL to the recorder: the launcher rewrites its unfinished MCAP (bag_repair), and
+    only the open chunk is lost."""
+    def kill():
+        pid = node_pid(tmp_path / 'run', 'recorder')
+        wait_for_bag(tmp_path / 'bag')
+        os.kill(pid, signal.SIGKILL)
+    thread, errors = in_background(kill)
+    s = run_toy(tmp_path, duration_s=600.0, dt_s=0.01)
+    thread.join(10)
+    assert not errors
+    assert 'recorder exited with code -9' in s['error']
+    info = bag_info(tmp_path / 'bag')
+    assert info['message_count'] == s['bag_repaired'] > 0
+    rows = len(s['timeseries'].t_s)
+    assert rows > 0
+    # s['steps'] is the recorder's last progress (the clock's barrier): all of it was written,
+    # and what is missing fits in the one chunk that was still open
+    bytes_per_step = next((tmp_path / 'bag').glob('*.mcap')).stat().st_size / rows
+    assert 0 <= s['steps'] - rows <= CHUNK_BYTES / bytes_per_step + 2
     assert_clean(s, tmp_path / 'run')
 
 

@@ -11,7 +11,7 @@ import csv
 import importlib
 import shutil
 import struct
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import ExitStack
 from dataclasses import dataclass
 from functools import cache
@@ -32,7 +32,7 @@ from rosbags.interfaces import (
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
-from wavefoil_twin.mcap_append import appender
+from wavefoil_twin.mcap_append import CHUNK_BYTES, appender
 
 try:
     from rosidl_runtime_py.utilities import get_message
@@ -51,7 +51,7 @@ class TopicSpec:
 
     name: str
     type_name: str
-    qos: QoSProfile
+    qos: QoSProfile | list[Qos]    # rosbags' profiles as read from a bag, when copying one
 
 
 @cache
@@ -108,11 +108,16 @@ class BagWriter:
     first write. `with` opens the bag and always closes it, also on an exception, so everything
     written before the exception stays readable. message_count counts messages, bytes_written
     their CDR payload bytes as stored (without the MCAP record and index overhead).
+    ``chunk_bytes``: MCAP chunk size; each closed chunk is on disk, so a killed writer loses at
+    most that much (see bag_repair). ``custom_data``: extra metadata.yaml custom_data entries.
     """
 
-    def __init__(self, path, topics: Iterable[TopicSpec] = (), *, overwrite: bool = False):
+    def __init__(self, path, topics: Iterable[TopicSpec] = (), *, overwrite: bool = False,
+                 chunk_bytes: int = CHUNK_BYTES, custom_data: Mapping[str, str] | None = None):
         self.path = Path(path)
         self.overwrite = overwrite
+        self.chunk_bytes = chunk_bytes
+        self.custom_data = {'wavefoil_twin.time_base': 'sim', **(custom_data or {})}
         self.message_count = 0
         self.bytes_written = 0
         self._specs: dict[str, TopicSpec] = {}
@@ -138,10 +143,15 @@ class BagWriter:
         if self._writer is not None:
             self._connect(spec)
 
+    def __contains__(self, topic: str) -> bool:
+        """True if the topic was added."""
+        return topic in self._specs
+
     def _connect(self, spec: TopicSpec) -> None:
         self._connections[spec.name] = self._writer.add_connection(
             spec.name, spec.type_name, typestore=_typestore(),
-            offered_qos_profiles=[to_rosbags_qos(spec.qos)])
+            offered_qos_profiles=spec.qos if isinstance(spec.qos, list)
+            else [to_rosbags_qos(spec.qos)])
 
     def _prepare_path(self) -> None:
         if not self.path.exists():
@@ -161,7 +171,8 @@ class BagWriter:
             raise RuntimeError(f'bag {self.path} is already open')
         self._prepare_path()
         writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
-        writer.set_custom_data('wavefoil_twin.time_base', 'sim')
+        for key, value in self.custom_data.items():
+            writer.set_custom_data(key, value)
         writer.open()
         self._writer = writer
         for spec in self._specs.values():
@@ -215,7 +226,7 @@ class BagWriter:
             raise RuntimeError(f'bag {self.path} is not open')
         if topic not in self._connections:
             raise KeyError(f'topic {topic!r} was not added; have {sorted(self._connections)}')
-        append = appender(self._writer, self._connections[topic])
+        append = appender(self._writer, self._connections[topic], chunk_bytes=self.chunk_bytes)
 
         def write(stamp_ns: int, data: bytes) -> None:
             if stamp_ns < 0:

@@ -210,6 +210,11 @@ def cmd_bag(args) -> int:
     from wavefoil_twin import bags
     if args.action == 'info':
         print(bags.format_info(bags.bag_info(args.bag)))
+    elif args.action == 'repair':
+        from wavefoil_twin import bag_repair
+        kept = bag_repair.repair(args.bag)
+        print(f'{args.bag}: finished already, nothing to do' if kept is None else
+              f'{args.bag}: rewritten with the {kept} complete messages of its unfinished MCAP')
     else:
         if not args.csv:
             raise TwinConfigError('bag export needs --csv DIR')
@@ -292,8 +297,10 @@ def build_parser() -> argparse.ArgumentParser:
     sweep_plot.add_plot_arguments(p)
     p.set_defaults(func=sweep_plot.plot_command)
 
-    p = sub.add_parser('bag', help='inspect or export a recorded rosbag2 MCAP bag')
-    p.add_argument('action', choices=('info', 'export'))
+    p = sub.add_parser('bag', help='inspect, export or repair a recorded rosbag2 MCAP bag')
+    p.add_argument('action', choices=('info', 'export', 'repair'),
+                   help='repair: finish a bag whose recorder was killed (keeps its complete '
+                   'chunks)')
     p.add_argument('bag')
     p.add_argument('--csv', help='export: output directory (one CSV per topic)')
     p.set_defaults(func=cmd_bag)

@@ -18,6 +18,7 @@ from contextlib import nullcontext
 from pathlib import Path
 from typing import Sequence
 
+from wavefoil_twin import bag_repair
 from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.nodes.bag_series import timeseries_from_bag
 from wavefoil_twin.nodes.domain import domain_lock
@@ -103,8 +104,10 @@ def run_graph(cfg_path, overrides: Sequence[str] = (), *, layout: str = 'process
                                    max_wall_s=max_wall_s, stop=stop)
     status = result['clock'] or {}
     error = result['error']
-    ts = None
-    if bag is not None and Path(bag).is_dir():
+    ts = repaired = None
+    if bag is not None and Path(bag).is_dir() and any(Path(bag).glob('*.mcap')):
+        if not bag_repair.is_finished(bag):     # the recorder was killed: finish its bag
+            repaired = bag_repair.repair(bag)
         ts = timeseries_from_bag(bag, steppers, dt_s, error=error)
     wall = status.get('wall_s') or 0.0
     summary = _summarize(ts, cfg, wall) if ts is not None else {}
@@ -115,7 +118,7 @@ def run_graph(cfg_path, overrides: Sequence[str] = (), *, layout: str = 'process
         'real_time_factor': status.get('sim_s', 0.0) / wall if wall > 0 else 0.0,
         'launcher_wall_s': time.monotonic() - wall0, 'bag_path': bag,
         'late_inputs': _late(result['nodes']), 'missing_nodes': status.get('missing', []),
-        'domain_id': domain, 'recorder': result.get('recorder'),
+        'domain_id': domain, 'recorder': result.get('recorder'), 'bag_repaired': repaired,
         'nodes': result['nodes'], 'pids': result.get('pids', []),
         'exit_codes': result.get('exit_codes', {}), 'log_dir': result.get('log_dir')})
     summary['timeseries'] = ts

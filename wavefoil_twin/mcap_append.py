@@ -9,6 +9,9 @@ channel and connection counts, time span) as its ``write`` would, so ``close`` w
 indexes, summary and metadata.yaml. The bytes are those rosbags writes
 (tests/test_bags.py::test_appender_writes_what_rosbags_writes). Where the installed rosbags is
 not laid out as expected (another version), ``appender`` returns rosbags' own write instead.
+
+Each closed chunk is flushed to the file, so a writer killed mid-run loses at most the open
+chunk (``chunk_bytes``; rosbags' 1 MiB by default): the rest can be recovered (bag_repair).
 """
 from __future__ import annotations
 
@@ -21,8 +24,8 @@ from rosbags.rosbag2.enums import CompressionMode
 # opcode u8, record length u64, channel id u16, sequence u32, log time u64, publish time u64
 _MESSAGE = struct.Struct('<BQHIQQ')
 _FIXED_BYTES = _MESSAGE.size - 9          # the record body without its data
-_CHUNK_BYTES = 1 << 20                    # rosbags closes a chunk above this (McapWriter.write)
-_STORAGE_FIELDS = ('chunk', 'channel_stats', 'message_start_time', 'message_end_time',
+CHUNK_BYTES = 1 << 20                     # rosbags closes a chunk above this (McapWriter.write)
+_STORAGE_FIELDS = ('bio', 'chunk', 'channel_stats', 'message_start_time', 'message_end_time',
                    'close_chunk')
 _CHUNK_FIELDS = ('bio', 'msgs', 'message_start_time', 'message_end_time')
 _WRITER_FIELDS = ('counts', 'min_timestamp', 'max_timestamp', 'compression_mode')
@@ -37,12 +40,16 @@ def _laid_out_as_expected(writer: Writer) -> bool:
             and writer.compression_mode != CompressionMode.MESSAGE)
 
 
-def appender(writer: Writer, connection) -> Callable[[int, bytes], None]:
+def appender(writer: Writer, connection, *,
+             chunk_bytes: int = CHUNK_BYTES) -> Callable[[int, bytes], None]:
     """append(timestamp_ns, data) writing one message of ``connection`` to an open writer.
 
     Equivalent to ``writer.write(connection, timestamp_ns, data)`` (same file bytes, counts and
-    metadata) for a connection of this writer; the caller checks the connection once.
+    metadata) for a connection of this writer; the caller checks the connection once. A chunk
+    is closed once it holds more than ``chunk_bytes`` bytes.
     """
+    if chunk_bytes < 1:
+        raise ValueError(f'chunk_bytes must be >= 1, got {chunk_bytes!r}')
     if not _laid_out_as_expected(writer):
         return lambda timestamp, data: writer.write(connection, timestamp, data)
     storage, cid, pack = writer.storage, connection.id, _MESSAGE.pack
@@ -68,6 +75,7 @@ def appender(writer: Writer, connection) -> Callable[[int, bytes], None]:
         chunk.msgs[cid].append((timestamp, bio.tell()))
         bio.write(pack(0x05, _FIXED_BYTES + len(data), cid, 0, timestamp, timestamp))
         bio.write(data)
-        if bio.tell() > _CHUNK_BYTES:
+        if bio.tell() > chunk_bytes:
             storage.close_chunk()
+            storage.bio.flush()
     return append

@@ -27,7 +27,7 @@ def iter_raw(bag_dir, topics: Sequence[str] | None = None):
         raise FileNotFoundError(f'no .mcap file in {bag_dir}')
     for file in files:
         with open(file, 'rb') as f:
-            if _finished(f):
+            if file_finished(f):
                 messages = make_reader(f).iter_messages(topics=topics)
             else:
                 messages = _until_truncated(NonSeekingReader(f).iter_messages(
@@ -36,7 +36,7 @@ def iter_raw(bag_dir, topics: Sequence[str] | None = None):
                 yield channel.topic, message.log_time, message.data
 
 
-def _finished(f) -> bool:
+def file_finished(f) -> bool:
     """True if the file ends with the MCAP magic (its writer closed it); rewinds f."""
     size = f.seek(0, 2)
     f.seek(max(size - len(MCAP_MAGIC), 0))

@@ -25,6 +25,10 @@ from wavefoil_twin.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.nodes.runner import run_node
 from wavefoil_twin.topics import CLOCK_TOPIC, EXTRA_TOPICS, PROGRESS_TOPIC, build_topics
 
+# A killed recorder loses only its open chunk (bag_repair recovers the rest): 64 KiB is about
+# 0.2 s of a FLEUR run (341 kB per sim second) where rosbags' 1 MiB chunk would be 3 s.
+CHUNK_BYTES = 64 * 1024
+
 
 class RecorderNode(Node):
     """Writes the bag; closes it on destroy_node (also after SIGINT/SIGTERM)."""
@@ -51,7 +55,8 @@ class RecorderNode(Node):
         self.bag_path = Path(path)
         self.names = {t: self.resolve_topic_name(t) for t, _, _ in bag_topics}
         self.writer = BagWriter(self.bag_path, [
-            BagTopic(self.names[t], ty, qos.BY_NAME[q]) for t, ty, q in bag_topics]).open()
+            BagTopic(self.names[t], ty, qos.BY_NAME[q]) for t, ty, q in bag_topics],
+            chunk_bytes=CHUNK_BYTES).open()
         self.latest: dict[str, int] = {}
         self.progress = -1
         self._at_progress = len(self.lockstep_topics)  # topics whose latest == progress
