@@ -175,6 +175,9 @@ def graph_command(args: argparse.Namespace) -> int:
               f"(x{summary['real_time_factor']:.1f} real time), bag {summary['bag_path']}")
         if summary['late_inputs']:
             print(f"late inputs: {summary['late_inputs']}")
+        if summary['bag_repaired'] is not None:
+            print(f"the recorder did not close the bag: rewritten with its "
+                  f"{summary['bag_repaired']} complete messages")
     if summary['error']:
         print(f"error: {summary['error']}", file=sys.stderr)
         return 1
