@@ -39,7 +39,7 @@ def message_class(type_name: str) -> type:
 # A lockstep step publishes 28 messages and sets 7 node clocks in one process (bench graph), so
 # the two calls below skip the per-call checks of rclpy's wrappers (Publisher.publish's type
 # dispatch and use guard: 0.7 of its 1.3 us; Time() and Clock.set_ros_time_override: 1.2 of
-# 1.8 us). Both raise RCLError once their node is destroyed, as the wrappers do.
+# 1.8 us). Publishing on a destroyed node still raises (RCLError) rather than crash.
 
 def raw_publisher(publisher: Publisher) -> Callable[[bytes], None]:
     """publish(data): send CDR bytes on ``publisher`` (what Publisher.publish does for bytes)."""
