@@ -289,6 +289,19 @@ def test_add_topic_while_open_and_write_errors(tmp_path):
         writer.write('/clock', 7, Clock())
 
 
+def test_a_kept_canonical_writer_does_not_write_into_a_reopened_bag(tmp_path):
+    writer = BagWriter(tmp_path / 'again', TOPICS[:1], overwrite=True).open()
+    first = writer.canonical_writer('/clock')
+    first(0, serialize_message(Clock()))
+    writer.close()
+    writer.open()
+    with pytest.raises(RuntimeError, match='earlier opening'):
+        first(1, serialize_message(Clock()))
+    writer.canonical_writer('/clock')(2, serialize_message(Clock()))
+    writer.close()
+    assert [s for _, s, _ in read_messages(tmp_path / 'again')] == [2]
+
+
 def test_empty_bag_info(tmp_path):
     with BagWriter(tmp_path / 'empty', TOPICS[:2]):
         pass
@@ -401,10 +414,11 @@ def test_repair_keeps_every_closed_chunk_of_a_killed_writer(tmp_path):
     killed.mkdir()
     shutil.copy(full / 'full.mcap', killed / 'killed.mcap')   # the file as a kill leaves it
     writer.close()
+    original = (killed / 'killed.mcap').read_bytes()
     assert not is_finished(killed) and is_finished(full)
     with pytest.raises(FileNotFoundError, match='metadata'):
         bag_info(killed)
-    kept = repair(killed)
+    kept = repair(killed, custom_data={'wavefoil_twin.time_base': 'sim'})
     reference, recovered = list(iter_raw(full)), list(iter_raw(killed))
     assert 0 < kept == len(recovered) < len(reference) == 5 * 200
     # at most the open chunk is lost: 256 B of records of >= 43 B (a Clock), and the one that
@@ -417,9 +431,79 @@ def test_repair_keeps_every_closed_chunk_of_a_killed_writer(tmp_path):
     metadata = yaml.safe_load((killed / 'metadata.yaml').read_text())
     custom = metadata['rosbag2_bagfile_information']['custom_data']
     assert custom['wavefoil_twin.time_base'] == 'sim' and 'wavefoil_twin.repaired' in custom
-    assert sorted(p.name for p in killed.iterdir()) == ['killed.mcap', 'metadata.yaml']
+    assert sorted(p.name for p in killed.iterdir()) == [
+        'killed.mcap', 'killed.mcap.orig', 'metadata.yaml']
+    assert (killed / 'killed.mcap.orig').read_bytes() == original
     assert repair(killed) is None                  # finished now: left alone
     assert list(iter_raw(killed)) == recovered
+
+
+def small_bag(path, steps: int = 30, chunk_bytes: int = 256):
+    with BagWriter(path, TOPICS, chunk_bytes=chunk_bytes) as writer:
+        for k in range(steps):
+            for topic, msg in messages(k).items():
+                writer.write(topic, k * DT_NS, msg)
+    return path / f'{path.name}.mcap'
+
+
+def test_repair_at_any_cut_keeps_a_prefix(tmp_path):
+    """Wherever the kill cut the file (inside the magic, a record header, a chunk, an index),
+    the complete records are a prefix of what was written, and repair finishes the bag with
+    them and keeps the cut file."""
+    from mcap.records import Message
+
+    from wavefoil_twin.bag_repair import complete_records, repair
+    from wavefoil_twin.nodes.bag_series import iter_raw
+    full = small_bag(tmp_path / 'full')
+    data = full.read_bytes()
+
+    def messages_of(file):
+        return [(m.channel_id, m.log_time, m.data) for m in complete_records(file)
+                if isinstance(m, Message)]
+    reference, cut_file = messages_of(full), tmp_path / 'cut.mcap'
+    for cut in sorted(set(range(80)) | set(range(0, len(data), 7))):
+        cut_file.write_bytes(data[:cut])
+        got = messages_of(cut_file)
+        assert got == reference[:len(got)], cut
+    assert len(got) > 0.9 * len(reference)
+    raw = list(iter_raw(tmp_path / 'full'))
+    for cut in (0, 3, 8, 30, len(data) // 3, len(data) // 2 + 5, len(data) - 30):
+        bag = tmp_path / f'cut{cut}'
+        bag.mkdir()
+        (bag / f'cut{cut}.mcap').write_bytes(data[:cut])
+        kept = repair(bag)
+        recovered = list(iter_raw(bag))
+        assert kept == len(recovered) and recovered == raw[:kept], cut
+        assert (bag / f'cut{cut}.mcap.orig').read_bytes() == data[:cut]
+
+
+def test_repair_refuses_what_it_cannot_copy_faithfully(tmp_path, monkeypatch):
+    from rosbags.rosbag2 import StoragePlugin, Writer
+
+    from wavefoil_twin.bag_repair import repair
+    from wavefoil_twin.bags import _typestore
+    not_mcap = tmp_path / 'notes'
+    not_mcap.mkdir()
+    (not_mcap / 'notes.mcap').write_bytes(b'these are my notes, not a bag' * 10)
+    with pytest.raises(ValueError, match='not an MCAP file'):
+        repair(not_mcap)
+    assert sorted(p.name for p in not_mcap.iterdir()) == ['notes.mcap']
+    two = tmp_path / 'two'
+    writer = Writer(two, version=9, storage_plugin=StoragePlugin.MCAP)
+    writer.open()
+    for type_name in ('std_msgs/msg/String', 'std_msgs/msg/Float64'):
+        writer.add_connection('/x', type_name, typestore=_typestore())
+    writer.close()
+    (two / 'metadata.yaml').unlink()
+    with pytest.raises(ValueError, match="topic '/x' has two types"):
+        repair(two)
+    assert sorted(p.name for p in two.iterdir()) == ['two.mcap']
+    here = tmp_path / 'here'
+    mcap_file = small_bag(here)
+    (here / 'metadata.yaml').unlink()
+    monkeypatch.chdir(here)
+    assert repair('.') == 5 * 30
+    assert mcap_file.is_file() and bag_info(here)['message_count'] == 5 * 30
 
 
 def test_bag_repair_command(bag, capsys):

@@ -12,6 +12,7 @@ import pytest
 
 from wavefoil_twin.bags import bag_info
 from wavefoil_twin.graph import run_graph
+from wavefoil_twin.nodes.bag_series import iter_raw
 from wavefoil_twin.nodes.recorder import CHUNK_BYTES
 from wavefoil_twin.nodes.supervisor import group_members
 
@@ -110,6 +111,11 @@ def test_a_killed_recorder_leaves_a_finished_bag(tmp_path):
     def kill():
         pid = node_pid(tmp_path / 'run', 'recorder')
         wait_for_bag(tmp_path / 'bag')
+        deadline = time.monotonic() + 30.0     # until two chunks are on disk (bounded)
+        while sum(f.stat().st_size for f in (tmp_path / 'bag').glob('*.mcap')) < 2 * CHUNK_BYTES:
+            if time.monotonic() > deadline:
+                raise TimeoutError('the recorder wrote no two chunks in 30 s')
+            time.sleep(0.02)
         os.kill(pid, signal.SIGKILL)
     thread, errors = in_background(kill)
     s = run_toy(tmp_path, duration_s=600.0, dt_s=0.01)
@@ -121,9 +127,11 @@ def test_a_killed_recorder_leaves_a_finished_bag(tmp_path):
     rows = len(s['timeseries'].t_s)
     assert rows > 0
     # s['steps'] is the recorder's last progress (the clock's barrier): all of it was written,
-    # and what is missing fits in the one chunk that was still open
-    bytes_per_step = next((tmp_path / 'bag').glob('*.mcap')).stat().st_size / rows
-    assert 0 <= s['steps'] - rows <= CHUNK_BYTES / bytes_per_step + 2
+    # and what is missing fits in the one chunk that was still open. A step's share of a chunk
+    # is its MCAP message records: 31 bytes of header each, and the data. rows = steps + 1 when
+    # nothing is missing (the t = 0 row).
+    record_bytes = sum(31 + len(data) for _, _, data in iter_raw(tmp_path / 'bag'))
+    assert -1 <= s['steps'] - rows <= CHUNK_BYTES / (record_bytes / rows) + 2
     assert_clean(s, tmp_path / 'run')
 
 

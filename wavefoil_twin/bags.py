@@ -42,7 +42,8 @@ except ImportError:  # rosidl_runtime_py has no pip wheel; this is the same look
         pkg, kind, name = identifier.split('/')
         return getattr(importlib.import_module(f'{pkg}.{kind}'), name)
 
-_BAG_FILES = ('metadata.yaml', '.mcap')  # what a bag directory may hold for overwrite=True
+# what a bag directory may hold for overwrite=True (.mcap.orig: kept by bag_repair)
+_BAG_FILES = ('metadata.yaml', '.mcap', '.mcap.orig')
 
 
 @dataclass(frozen=True)
@@ -109,15 +110,18 @@ class BagWriter:
     written before the exception stays readable. message_count counts messages, bytes_written
     their CDR payload bytes as stored (without the MCAP record and index overhead).
     ``chunk_bytes``: MCAP chunk size; each closed chunk is on disk, so a killed writer loses at
-    most that much (see bag_repair). ``custom_data``: extra metadata.yaml custom_data entries.
+    most that much (see bag_repair). ``custom_data``: extra metadata.yaml custom_data entries;
+    ``time_base`` is written as 'wavefoil_twin.time_base' (None: not written).
     """
 
     def __init__(self, path, topics: Iterable[TopicSpec] = (), *, overwrite: bool = False,
-                 chunk_bytes: int = CHUNK_BYTES, custom_data: Mapping[str, str] | None = None):
+                 chunk_bytes: int = CHUNK_BYTES, custom_data: Mapping[str, str] | None = None,
+                 time_base: str | None = 'sim'):
         self.path = Path(path)
         self.overwrite = overwrite
         self.chunk_bytes = chunk_bytes
-        self.custom_data = {'wavefoil_twin.time_base': 'sim', **(custom_data or {})}
+        self.custom_data = {**({} if time_base is None else {'wavefoil_twin.time_base': time_base}),
+                            **(custom_data or {})}
         self.message_count = 0
         self.bytes_written = 0
         self._specs: dict[str, TopicSpec] = {}
@@ -226,13 +230,16 @@ class BagWriter:
             raise RuntimeError(f'bag {self.path} is not open')
         if topic not in self._connections:
             raise KeyError(f'topic {topic!r} was not added; have {sorted(self._connections)}')
-        append = appender(self._writer, self._connections[topic], chunk_bytes=self.chunk_bytes)
+        opened = self._writer
+        append = appender(opened, self._connections[topic], chunk_bytes=self.chunk_bytes)
 
         def write(stamp_ns: int, data: bytes) -> None:
             if stamp_ns < 0:
                 raise ValueError(f'{topic}: negative stamp {stamp_ns} ns')
-            if self._writer is None:
-                raise RuntimeError(f'bag {self.path} is not open')
+            if self._writer is not opened:      # closed, or closed and opened again
+                raise RuntimeError(f'bag {self.path} is not open (this writer was made for '
+                                   'an earlier opening)' if self._writer else
+                                   f'bag {self.path} is not open')
             append(stamp_ns, data)
             self.message_count += 1
             self.bytes_written += len(data)

@@ -214,7 +214,8 @@ def cmd_bag(args) -> int:
         from wavefoil_twin import bag_repair
         kept = bag_repair.repair(args.bag)
         print(f'{args.bag}: finished already, nothing to do' if kept is None else
-              f'{args.bag}: rewritten with the {kept} complete messages of its unfinished MCAP')
+              f'{args.bag}: rewritten with the {kept} complete messages of its unfinished MCAP '
+              f'(the unfinished file is kept as *.mcap.orig)')
     else:
         if not args.csv:
             raise TwinConfigError('bag export needs --csv DIR')

@@ -107,7 +107,11 @@ def run_graph(cfg_path, overrides: Sequence[str] = (), *, layout: str = 'process
     ts = repaired = None
     if bag is not None and Path(bag).is_dir() and any(Path(bag).glob('*.mcap')):
         if not bag_repair.is_finished(bag):     # the recorder was killed: finish its bag
-            repaired = bag_repair.repair(bag)
+            try:
+                repaired = bag_repair.repair(bag, custom_data={'wavefoil_twin.time_base': 'sim'})
+            except (OSError, ValueError) as exc:
+                error = f'{error}; ' if error else ''
+                error += f'bag {bag} left unfinished: repair failed: {exc}'
         ts = timeseries_from_bag(bag, steppers, dt_s, error=error)
     wall = status.get('wall_s') or 0.0
     summary = _summarize(ts, cfg, wall) if ts is not None else {}

@@ -11,7 +11,8 @@ indexes, summary and metadata.yaml. The bytes are those rosbags writes
 not laid out as expected (another version), ``appender`` returns rosbags' own write instead.
 
 Each closed chunk is flushed to the file, so a writer killed mid-run loses at most the open
-chunk (``chunk_bytes``; rosbags' 1 MiB by default): the rest can be recovered (bag_repair).
+chunk (``chunk_bytes``; rosbags' 1 MiB by default): the rest can be recovered (bag_repair). The
+fallback keeps rosbags' own 1 MiB chunks and file buffering.
 """
 from __future__ import annotations
 

@@ -1,6 +1,7 @@
 """Read a graph bag back into the engine's TimeSeries (straight from the CDR bytes)."""
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 from typing import Sequence
 
@@ -48,7 +49,7 @@ def file_finished(f) -> bool:
 def _until_truncated(messages):
     try:
         yield from messages
-    except McapError:
+    except (McapError, struct.error):    # struct.error: a field cut short (mcap library)
         return
 
 
