@@ -75,10 +75,11 @@ def test_removing_friction_multiplies_the_power():
 
     Ratios measured with other physics switched off (probe scripts, same case): foil drag off
     1.34, circulatory lift off 1.36, both off 1.30, rigid foil pitch 1.37, k_z 100-2000 N/m
-    1.54-1.23, hull motion prescribed from the friction run 1.31; everything at once (no lift,
-    no drag, prescribed hull, k_z tuned to 0.8 Hz, 37 N s/m generator) 2.28. A ratio near the
-    thesis' 5 needs the friction to dominate the relative heave's whole impedance, which a
-    0.23 m^2 plate's added mass alone does not allow at 0.8 Hz.
+    1.54-1.23, hull motion prescribed from the friction run 1.31. Only the bare base-excited
+    oscillator of eq. 3.59 (rigid pitch, no lift, no drag, hull motion prescribed, k_z = 1180
+    N/m tuned to 0.8 Hz) gives what the thesis implies: 13.4 with a 37 N s/m generator (theory
+    (137/37)^2 = 13.7), 1.9 with the 247 N s/m one; letting that oscillator push the hull again
+    brings 13.4 down to 1.64. The thesis' factor needs a weak generator and no hull reaction.
     """
     with_friction = total_power(restrained(0.8, 0.3))
     without = total_power(restrained(0.8, 0.3, 'pto.friction_damping_n_s_m=0'))
