@@ -67,9 +67,9 @@ def test_large_wave_power_with_friction_is_of_the_thesis_order():
 
 
 @pytest.mark.xfail(strict=True, reason='measured 7.6 W without friction against 5.6 W with it '
-                   '(x1.36): the foil (5.2 kg, 41.5 kg added mass, so (m_f + m_a) omega = 235 '
-                   'N s/m at 0.8 Hz) largely follows the water, and the 247 N s/m generator '
-                   'with it, so the 100 N s/m friction is a small part of what limits h_e')
+                   '(x1.36): the PTO force pushes the hull back, which the eq. 3.59 oscillator '
+                   'with a prescribed hull motion leaves out, and the 247 N s/m generator '
+                   'outweighs the 100 N s/m friction (see the docstring)')
 def test_removing_friction_multiplies_the_power():
     """Section 5.1: up to about 20 W without friction.
 
