@@ -478,6 +478,7 @@ def test_repair_at_any_cut_keeps_a_prefix(tmp_path):
 
 
 def test_repair_refuses_what_it_cannot_copy_faithfully(tmp_path, monkeypatch):
+    from mcap.writer import Writer as McapWriter
     from rosbags.rosbag2 import StoragePlugin, Writer
 
     from wavefoil_twin.bag_repair import repair
@@ -498,6 +499,23 @@ def test_repair_refuses_what_it_cannot_copy_faithfully(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match="topic '/x' has two types"):
         repair(two)
     assert sorted(p.name for p in two.iterdir()) == ['two.mcap']
+    for name, schema_id, channel_of_message, match in (
+            ('noschema', 0, 1, 'has no schema'), ('nochannel', None, 99, 'never declares')):
+        path = tmp_path / name
+        path.mkdir()
+        with open(path / f'{name}.mcap', 'wb') as f:
+            foreign = McapWriter(f)
+            foreign.start()
+            if schema_id is None:
+                schema_id = foreign.register_schema('std_msgs/msg/String', 'ros2msg',
+                                                    b'string data')
+            foreign.register_channel('/x', message_encoding='cdr', schema_id=schema_id)
+            foreign.add_message(channel_id=channel_of_message, log_time=1, publish_time=1,
+                                data=b'\x00\x01\x00\x00\x01\x00\x00\x00\x00')
+            foreign.finish()
+        with pytest.raises(ValueError, match=match):
+            repair(path)
+        assert sorted(p.name for p in path.iterdir()) == [f'{name}.mcap']
     here = tmp_path / 'here'
     mcap_file = small_bag(here)
     (here / 'metadata.yaml').unlink()
