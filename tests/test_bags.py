@@ -418,7 +418,7 @@ def test_repair_keeps_every_closed_chunk_of_a_killed_writer(tmp_path):
     assert not is_finished(killed) and is_finished(full)
     with pytest.raises(FileNotFoundError, match='metadata'):
         bag_info(killed)
-    kept = repair(killed, custom_data={'wavefoil_twin.time_base': 'sim'})
+    kept = repair(killed, time_base='sim')
     reference, recovered = list(iter_raw(full)), list(iter_raw(killed))
     assert 0 < kept == len(recovered) < len(reference) == 5 * 200
     # at most the open chunk is lost: 256 B of records of >= 43 B (a Clock), and the one that

@@ -48,14 +48,14 @@ def node_pid(run_dir: Path, node: str, timeout_s: float = 30.0) -> int:
     raise TimeoutError(f'{node} did not start within {timeout_s} s')
 
 
-def wait_for_bag(bag: Path, timeout_s: float = 30.0) -> None:
-    """Wait (bounded) until the recorder has opened the bag, then a little more."""
+def wait_for_bag(bag: Path, chunks: int = 1, timeout_s: float = 30.0) -> None:
+    """Wait (bounded) until the recorder has flushed `chunks` chunks to the bag: the graph is
+    then past t = 0 and stepping (every node has published, the recorder holds it all)."""
     deadline = time.monotonic() + timeout_s
-    while not list(bag.glob('*.mcap')):
+    while sum(f.stat().st_size for f in bag.glob('*.mcap')) < chunks * CHUNK_BYTES:
         if time.monotonic() > deadline:
-            raise TimeoutError(f'no bag at {bag} after {timeout_s} s')
-        time.sleep(0.05)
-    time.sleep(1.0)
+            raise TimeoutError(f'no {chunks} chunks in the bag at {bag} after {timeout_s} s')
+        time.sleep(0.02)
 
 
 def assert_clean(summary, run_dir):
@@ -110,12 +110,7 @@ def test_a_killed_recorder_leaves_a_finished_bag(tmp_path):
     only the open chunk is lost."""
     def kill():
         pid = node_pid(tmp_path / 'run', 'recorder')
-        wait_for_bag(tmp_path / 'bag')
-        deadline = time.monotonic() + 30.0     # until two chunks are on disk (bounded)
-        while sum(f.stat().st_size for f in (tmp_path / 'bag').glob('*.mcap')) < 2 * CHUNK_BYTES:
-            if time.monotonic() > deadline:
-                raise TimeoutError('the recorder wrote no two chunks in 30 s')
-            time.sleep(0.02)
+        wait_for_bag(tmp_path / 'bag', chunks=2)
         os.kill(pid, signal.SIGKILL)
     thread, errors = in_background(kill)
     s = run_toy(tmp_path, duration_s=600.0, dt_s=0.01)

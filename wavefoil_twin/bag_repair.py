@@ -13,7 +13,7 @@ import os
 import shutil
 import struct
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator
 from pathlib import Path
 
 from mcap.exceptions import McapError
@@ -60,14 +60,15 @@ def complete_records(file: Path) -> Iterator[Schema | Channel | Message]:
             return
 
 
-def repair(bag_dir, *, custom_data: Mapping[str, str] | None = None) -> int | None:
+def repair(bag_dir, *, time_base: str | None = None) -> int | None:
     """Rewrite an unfinished bag as a finished one; the number of messages kept, or None.
 
     None (and nothing touched) when the bag is finished already. FileNotFoundError when the
     directory holds no MCAP file; ValueError, before anything is written, for a file that is
     not MCAP or records the bag cannot hold (a channel without a schema, one topic with two
-    types, a message on an undeclared channel). ``custom_data``: the metadata.yaml custom_data
-    of the new bag (the original's was in the lost metadata.yaml).
+    types, a message on an undeclared channel). ``time_base``: written as the new bag's
+    'wavefoil_twin.time_base' ('sim' for the graph's bags; the original's was in the lost
+    metadata.yaml), None: not written.
     """
     path = Path(bag_dir).resolve()
     files = sorted(path.glob('*.mcap'))
@@ -78,7 +79,7 @@ def repair(bag_dir, *, custom_data: Mapping[str, str] | None = None) -> int | No
     topics = _topics(files)                 # every check before anything is written
     work = Path(tempfile.mkdtemp(prefix='.repair-', dir=path.parent))
     try:
-        kept = _copy(files, topics, work / path.name, custom_data)
+        kept = _copy(files, topics, work / path.name, time_base)
         for file in files:
             os.replace(file, file.with_name(file.name + KEPT_SUFFIX))
         os.replace(work / path.name / f'{path.name}.mcap', path / f'{path.name}.mcap')
@@ -124,11 +125,10 @@ def _topics(files: list[Path]) -> dict[str, TopicSpec]:
 
 
 def _copy(files: list[Path], topics: dict[str, TopicSpec], target: Path,
-          custom_data: Mapping[str, str] | None) -> int:
-    data = {'wavefoil_twin.repaired': 'the writer did not close this bag',
-            **(custom_data or {})}
+          time_base: str | None) -> int:
     kept = 0
-    with BagWriter(target, topics.values(), custom_data=data, time_base=None) as out:
+    with BagWriter(target, topics.values(), time_base=time_base, custom_data={
+            'wavefoil_twin.repaired': 'the writer did not close this bag'}) as out:
         for file in files:
             for record, topic in _channels(file):
                 if isinstance(record, Message):

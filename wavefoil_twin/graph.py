@@ -108,7 +108,7 @@ def run_graph(cfg_path, overrides: Sequence[str] = (), *, layout: str = 'process
     if bag is not None and Path(bag).is_dir() and any(Path(bag).glob('*.mcap')):
         if not bag_repair.is_finished(bag):     # the recorder was killed: finish its bag
             try:
-                repaired = bag_repair.repair(bag, custom_data={'wavefoil_twin.time_base': 'sim'})
+                repaired = bag_repair.repair(bag, time_base='sim')
             except (OSError, ValueError) as exc:
                 error = f'{error}; ' if error else ''
                 error += f'bag {bag} left unfinished: repair failed: {exc}'

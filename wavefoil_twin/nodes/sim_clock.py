@@ -139,8 +139,7 @@ class SimClockNode(Node):
         if self.realtime:
             late = [n for n, k in self.seen.items()
                     if k < self.n and now - self.changed[n] > self.step_timeout_s]
-        elif now - self._last_tick > self.step_timeout_s or (
-                self.n == self.n_steps and now - self._last_tick > self.step_timeout_s):
+        elif now - self._last_tick > self.step_timeout_s:
             late = [n for n, k in self.seen.items() if k < self.n - self._window[n]
                     or (self.n == self.n_steps and k < self.n)]
         else:
