@@ -360,16 +360,16 @@ def test_unfinished_mcap_streams_its_complete_records(bag):
     assert list(iter_raw(bag)) == []
 
 
-@pytest.mark.parametrize('mode', ['NONE', 'STORAGE', 'MESSAGE'])
+@pytest.mark.parametrize('mode', ['NONE', 'STORAGE', 'FILE', 'MESSAGE'])
 def test_appender_writes_what_rosbags_writes(tmp_path, mode):
     """The recorder's fast path (wavefoil_twin.mcap_append) gives rosbags' own bytes and metadata,
-    over several chunks (> 1 MiB each), out-of-order stamps and per-message compression (where
-    it falls back to rosbags' write)."""
+    over several chunks (> 1 MiB each), out-of-order stamps and chunk or file compression; for
+    per-message compression it hands over to rosbags' write."""
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
     from wavefoil_twin.bags import _typestore
-    from wavefoil_twin.mcap_append import appender
+    from wavefoil_twin.mcap_append import _laid_out_as_expected, appender
     payloads = {t.name: serialize_message(m) for t, m in zip(TOPICS[:3], (
         Clock(), TwistStamped(), WrenchStamped()))}
     stamps = [k * DT_NS for k in range(1, 12_001)] + [5, 3 * DT_NS + 1]
@@ -383,6 +383,7 @@ def test_appender_writes_what_rosbags_writes(tmp_path, mode):
         writer.open()
         conns = [writer.add_connection(t.name, t.type_name, typestore=_typestore())
                  for t in TOPICS[:3]]
+        assert _laid_out_as_expected(writer) == (mode != 'MESSAGE')     # fast path or not
         writes = [(appender(writer, c) if fast else
                    (lambda ts, d, c=c, w=writer: w.write(c, ts, d)), payloads[c.topic])
                   for c in conns]
