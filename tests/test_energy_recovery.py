@@ -80,6 +80,9 @@ def test_removing_friction_multiplies_the_power():
     N/m tuned to 0.8 Hz) gives what the thesis implies: 13.4 with a 37 N s/m generator (theory
     (137/37)^2 = 13.7), 1.9 with the 247 N s/m one; letting that oscillator push the hull again
     brings 13.4 down to 1.64. The thesis' factor needs a weak generator and no hull reaction.
+    The foil model alone reproduces that limit (test_foil.py::
+    test_friction_factor_of_the_bare_oscillator). In this case, without friction the hull heaves
+    less (0.077 -> 0.064 m) and the relative heave grows only 14 % (fwd) and 22 % (aft).
     """
     with_friction = total_power(restrained(0.8, 0.3))
     without = total_power(restrained(0.8, 0.3, 'pto.friction_damping_n_s_m=0'))

@@ -93,6 +93,63 @@ def test_free_foil_relative_heave_decays_with_pto_damping():
     assert abs(out['foil.fwd.relative_heave_m']) < 1e-3
 
 
+def base_excited(damping_n_s_m, frequency_ratio, amplitude_m=1e-5, periods=40, dt=0.01):
+    """Drive a free, pitch-rigid foil by a hull heaving A sin(omega t) in calm water at rest.
+
+    Returns (relative heave amplitude [m], mean power in the damper [W], the same two from
+    eq. 3.59's steady state). With no forward speed and no waves there is no circulatory lift,
+    and at 10 um the quadratic drag is 0.1 % of the linear damping, so eq. 3.59 holds exactly:
+    (m_f + m_a) h_e'' + c_z h_e' + k_z h_e = -(m_f + m_a) h''.
+    """
+    p = FoilParams(x_m=1.2, spring_constant_nm_per_rad=1000.0)
+    mass = p.mass_kg + p.added_mass_kg
+    k_z, c = p.heave_spring_n_per_m, damping_n_s_m
+    w = frequency_ratio * math.sqrt(k_z / mass)
+    stepper = FoilStepper('fwd', p)
+    assert stepper.pitch_rigid
+    inputs = towed_inputs('fwd', 0.0, lock=0.0)
+    inputs['pto.fwd.damping_n_s_m'] = c
+    n = int(periods * 2.0 * math.pi / w / dt)
+    heave, rate = [], []
+    for k in range(n):
+        t = k * dt
+        inputs['hull.heave_m'] = amplitude_m * math.sin(w * t)
+        inputs['hull.heave_rate_m_s'] = amplitude_m * w * math.cos(w * t)
+        inputs['hull.heave_accel_m_s2'] = -amplitude_m * w * w * math.sin(w * t)
+        out = stepper.step(t, dt, inputs)
+        heave.append(out['foil.fwd.relative_heave_m'])
+        rate.append(out['foil.fwd.relative_heave_rate_m_s'])
+    settled = slice(n // 2, None)
+    amplitude = 0.5 * (max(heave[settled]) - min(heave[settled]))
+    power = c * sum(v * v for v in rate[settled]) / len(rate[settled])
+    theory = mass * amplitude_m * w * w / math.hypot(k_z - mass * w * w, c * w)
+    return amplitude, power, theory, 0.5 * c * (w * theory) ** 2
+
+
+@pytest.mark.parametrize('damping', [37.3, 137.3, 347.1])
+@pytest.mark.parametrize('frequency_ratio', [0.7, 1.0, 1.4])
+def test_relative_heave_is_the_base_excited_oscillator_eq_3_59(damping, frequency_ratio):
+    amplitude, power, amplitude_theory, power_theory = base_excited(damping, frequency_ratio)
+    assert amplitude == pytest.approx(amplitude_theory, rel=5e-3)
+    assert power == pytest.approx(power_theory, rel=1e-2)
+
+
+@pytest.mark.parametrize('generator, factor', [(37.3, (137.3 / 37.3) ** 2),
+                                               (247.1, (347.1 / 247.1) ** 2)])
+def test_friction_factor_of_the_bare_oscillator(generator, factor):
+    """Thesis 5.1's 4 W -> 20 W without the 100 N s/m friction, in the limit eq. 3.59 describes.
+
+    At resonance the generator's share of the power is c_g / (c_g + c_f)^2, so removing the
+    friction multiplies it by ((c_g + c_f) / c_g)^2: 13.7 for the generator's weakest setting
+    (37.3 N s/m), 1.97 at the tank load (247 N s/m). The coupled vessel gives x1.36
+    (test_energy_recovery.py::test_removing_friction_multiplies_the_power says why).
+    """
+    def generator_power(friction):
+        _, power, _, _ = base_excited(generator + friction, 1.0)
+        return power * generator / (generator + friction)
+    assert generator_power(0.0) / generator_power(100.0) == pytest.approx(factor, rel=0.02)
+
+
 def test_flat_plate_added_mass_eq_3_37():
     p = FoilParams(x_m=0.0, chord_m=0.2, span_m=1.5, rho_kg_m3=1025.0)
     assert p.added_mass_kg == pytest.approx(math.pi * 1025.0 * 0.1 ** 2 * 1.5)
