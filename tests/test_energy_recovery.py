@@ -68,8 +68,8 @@ def test_large_wave_power_with_friction_is_of_the_thesis_order():
 
 @pytest.mark.xfail(strict=True, reason='measured 7.6 W without friction against 5.6 W with it '
                    '(x1.36): the PTO force pushes the hull back, which the eq. 3.59 oscillator '
-                   'with a prescribed hull motion leaves out, and the 247 N s/m generator '
-                   'outweighs the 100 N s/m friction (see the docstring)')
+                   'with a prescribed hull motion leaves out; the linear two-body model bounds '
+                   'the factor at 1.55 for any generator damping (see the docstring)')
 def test_removing_friction_multiplies_the_power():
     """Section 5.1: up to about 20 W without friction.
 
@@ -82,11 +82,38 @@ def test_removing_friction_multiplies_the_power():
     brings 13.4 down to 1.64. The thesis' factor needs a weak generator and no hull reaction.
     The foil model alone reproduces that limit (test_foil.py::
     test_friction_factor_of_the_bare_oscillator). In this case, without friction the hull heaves
-    less (0.077 -> 0.064 m) and the relative heave grows only 14 % (fwd) and 22 % (aft).
+    less (0.077 -> 0.064 m) and the relative heave grows only 14 % (fwd) and 22 % (aft). The
+    linear two-body model bounds the factor at 1.55 over the generator's whole range
+    (test_the_hull_reaction_bounds_the_friction_factor).
     """
     with_friction = total_power(restrained(0.8, 0.3))
     without = total_power(restrained(0.8, 0.3, 'pto.friction_damping_n_s_m=0'))
     assert without >= 2.5 * with_friction
+
+
+def test_the_hull_reaction_bounds_the_friction_factor():
+    """Why no generator setting reaches the thesis' factor on this vessel.
+
+    The linear two-body model (core/rao.py, the engine's small-wave limit; tests/test_rao.py)
+    at 0.8 Hz: over the generator's whole range, removing the 100 N s/m friction multiplies the
+    generator's power by 1.55 at most, where the eq. 3.59 oscillator with the hull held still
+    gives ((c_g + c_f) / c_g)^2 = 13.5 at the weakest setting (test_foil.py).
+    """
+    from wavefoil_twin.core.pto import PtoStepper, damping_range_n_s_m
+    from wavefoil_twin.core.rao import recovery_response
+    v = build_vessel(load_config('fleur', ['hull.surge=locked', 'control.mode=recovery',
+                                           'foil.spring_constant_nm_per_rad=1000']))
+    pto = next(s.params for s in v.steppers if isinstance(s, PtoStepper))
+    lo, hi = damping_range_n_s_m(pto)
+
+    def generator_power(c_g, friction):
+        r = recovery_response(v.strip, v.hull, v.foils, frequency_hz=0.8, heading='head',
+                              damping_n_s_m={f: c_g + friction for f in v.foils})
+        return sum(r['absorbed_power_w_per_m2'].values()) * c_g / (c_g + friction)
+    factors = [generator_power(c, 0.0) / generator_power(c, 100.0)
+               for c in np.geomspace(lo, hi, 9)]
+    print('friction factor over the generator range:', np.round(factors, 3))
+    assert 1.2 < min(factors) and max(factors) < 1.6
 
 
 def test_energy_ledger_closes_over_a_run():

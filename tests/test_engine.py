@@ -80,6 +80,34 @@ def test_rao_json(capsys):
     assert [r['lambda_over_l'] for r in rows] == [1.0, 2.0]
 
 
+def test_rao_recovery_json(capsys):
+    """Foils free in heave at a commanded generator damping: it is realised exactly (inside the
+    range), and the load gets the generator's share of the damper work times eta R_L/(R_L+R_i)."""
+    assert main(['rao', 'fleur', '--recovery', '--lambda-over-l', '1.5',
+                 '--set', 'control.pto_damping_n_s_m=150', '--json']) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out['foils'] == 'free'
+    assert out['generator_damping_n_s_m'] == {'fwd': pytest.approx(150.0),
+                                              'aft': pytest.approx(150.0)}
+    assert out['damping_n_s_m']['fwd'] == pytest.approx(250.0)
+    row = out['rao'][0]
+    r_load = 1.5 * 15.12 ** 2 / (0.4 * 150.0) - 3.0          # the PTO defaults
+    for f in ('fwd', 'aft'):
+        assert row['relative_heave_rao'][f] > 0.0
+        assert row['load_power_w_per_m2'][f] == pytest.approx(
+            row['absorbed_power_w_per_m2'][f] * 150.0 / 250.0 * 0.4 * r_load / (r_load + 3.0))
+
+
+@pytest.mark.parametrize('args, match', [
+    (['--no-foils'], '--recovery frees the foils, --no-foils removes them'),
+    (['--set', 'control.mode=hybrid', '--set', 'control.speed_setpoint_m_s=0.3'],
+     'rao --recovery needs a fixed PTO setting'),
+])
+def test_rao_recovery_refuses_what_it_cannot_model(capsys, args, match):
+    assert main(['rao', 'fleur', '--recovery'] + args) == 2
+    assert match in capsys.readouterr().err
+
+
 @pytest.mark.parametrize('args, match', [
     (['--set', 'foil.chord_m=-0.2'], 'foil.chord_m must be > 0, got -0.2'),
     (['--set', 'foil.chord=0.2'], "unknown config key 'foil.chord'; allowed here"),

@@ -1,74 +1,210 @@
-"""Frequency-domain heave and pitch response amplitude operators (thesis eq. 3.2-3.26).
+"""Frequency-domain heave and pitch response (thesis eq. 3.2-3.26), with the foils linearised.
 
 At forward speed U in regular waves of wavenumber k the motions are harmonic in the encounter
-phase psi = k x_B - s omega t, so with psi' = k U - s omega (signed) the equations of motion
-become (-psi'^2 M + i psi' B + C) X = F for the phasors X = (eta3, eta5). Foils either are
-removed or are fixed to the hull (pitch locked): then each adds its mass and added mass, the
-quasi-steady lift damping pi rho |C| U c s AR/(AR+2) and its lift and added-mass wave forces at
-its lever arm.
+phase psi = k x_B - s omega t, so with psi' = k U - s omega (signed) and d/dt -> i psi' the
+equations of motion become a complex linear system A X = F for the phasors X. The hull has
+heave and pitch (strip theory); each foil is held at the hull's pitch (a stiff pitch spring in
+the time domain) and is either fixed in heave (propulsion) or free to heave against its spring
+k_z and damping c_z (recovery, eq. 3.59), which adds its relative heave h_e to X.
+
+The foil terms are the first-order part of the time-domain foil model (core/foil.py), term by
+term, so this is the small-wave limit of the engine (tests/test_rao.py checks it):
+
+- added mass (eq. 3.37-3.38) with the local wave acceleration dw/dt, as the time domain takes it;
+- circulatory lift (eq. 3.42-3.45) at the 3/4-chord downwash with |C(k)| at the encounter
+  frequency, pi rho |C| U c s AR/(AR+2) (w - z' - U eta5 - (c/4)(1 - 2a) eta5'), which vanishes at
+  zero speed;
+- the profile drag D0 = rho/2 C_D(0) U^2 c s of the mean flow: its vertical part follows the
+  flow angle and its horizontal part the surge speed of the flow past the foil;
+- the foil's static moment about its pivot j12 = m_f x_cg - m_a b a and pitch inertia J, which
+  the hull feels because it holds the foil's pitch.
 """
 from __future__ import annotations
 
+import functools
 import math
 from typing import Iterable, Mapping
 
 import numpy as np
 
 from wavefoil_twin.core.foil import FoilParams
+from wavefoil_twin.core.foil_data import drag_coefficient
 from wavefoil_twin.core.hull import HullParams
 from wavefoil_twin.core.strip_theory import Excitation, StripTheory
-from wavefoil_twin.core.theodorsen import theodorsen
+from wavefoil_twin.core.theodorsen import TheodorsenTable
 from wavefoil_twin.core.waves import SeaState
 from wavefoil_twin.errors import TwinConfigError
+
+
+@functools.lru_cache(maxsize=1)
+def _theodorsen_table() -> TheodorsenTable:
+    return TheodorsenTable()        # the time-domain foil's table, so both see the same |C(k)|
+
+
+def _solve(strip: StripTheory, hull: HullParams, foils: Mapping[str, FoilParams], *,
+           omega_rad_s: float, speed_m_s: float, heading: str,
+           free: Mapping[str, float]) -> tuple[np.ndarray, float, float]:
+    """Phasors X = (eta3, eta5, h_e of each foil in ``free``) per unit wave amplitude.
+
+    ``free`` maps foil id -> c_z [N s/m] for the foils free in heave (in the order given);
+    the other foils are fixed. Returns (X, encounter rate psi' [rad/s], wavenumber [rad/m]).
+    """
+    g, rho = strip.g, strip.rho
+    U = speed_m_s
+    k = omega_rad_s * omega_rad_s / g
+    sea = SeaState(amplitudes_m=[1.0], omegas_rad_s=[omega_rad_s], phases_rad=[0.0],
+                   heading=heading)
+    rate = k * U - sea.sign * omega_rad_s
+    we = max(abs(rate), strip.omega_grid[0])
+    rate = math.copysign(we, rate)
+    s = 1j * rate                                         # d/dt following the hull
+    rad = strip.radiation(we, U)
+    p3, p5, _ = Excitation(strip, sea, froude_krylov_exponent=hull.froude_krylov_exponent
+                           ).phasors(U)
+    c33, c35, c55 = strip.stations.restoring_coefficients(rho, g)
+    index = {fid: 2 + j for j, fid in enumerate(free)}
+    n = 2 + len(index)
+    A = np.zeros((n, n), complex)
+    A[:2, :2] = (s * s * np.array([[hull.mass_kg + rad.a33, rad.a35],
+                                   [rad.a53, hull.pitch_inertia_kg_m2 + rad.a55]])
+                 + s * np.array([[rad.b33, rad.b35], [rad.b53, rad.b55]])
+                 + np.array([[c33, c35], [c35, c55]]))
+    F = np.zeros(n, complex)
+    F[:2] = p3[0], p5[0]
+    for fid, f in foils.items():
+        _add_foil(A, F, f, index.get(fid), free.get(fid, 0.0), s=s, U=U, k=k,
+                  omega=omega_rad_s, sign=sea.sign, rho=rho, we=we)
+    return np.linalg.solve(A, F), rate, k
+
+
+def _add_foil(A, F, f: FoilParams, j: int | None, c_z: float, *, s: complex, U: float,
+              k: float, omega: float, sign: float, rho: float, we: float) -> None:
+    """Add one pitch-locked foil's linear terms to A X = F (see the module docstring).
+
+    Each quantity is a pair (row over X, constant) with quantity = row . X + constant; the
+    equation rows are written as residuals (lhs - rhs) and moved into A and F at the end.
+    """
+    n = A.shape[0]
+    e = np.eye(n, dtype=complex)
+    zero = np.zeros(n, complex)
+    b, a, ma, m, x, d = (0.5 * f.chord_m, f.pivot_position, f.added_mass_kg, f.mass_kg,
+                         f.x_m, f.depth_m)
+    J = f.pitch_inertia_kg_m2 + ma * b * b * (0.125 + a * a)
+    j12 = m * f.cg_from_pivot_m - ma * b * a
+    qarm, w34_arm = -b * (a + 0.5), b * (0.5 - a)
+    ar = f.aspect_ratio
+    cl = 0.0
+    if U > 1e-6:
+        c_abs = math.hypot(*_theodorsen_table()(we * f.chord_m / (2.0 * U)))   # eq. 3.43-3.44
+        cl = c_abs * math.pi * rho * f.chord_m * f.span_m * U * (
+            ar / (ar + 2.0) if f.finite_span else 1.0)                        # eq. 3.45
+    half_rho_cs = 0.5 * rho * f.chord_m * f.span_m
+    d0_over_u = half_rho_cs * drag_coefficient(0.0) * U            # D0 / U
+    decay = math.exp(-k * d) * np.exp(1j * k * x)
+    uw = sign * omega * decay                                       # orbital phasors
+    ww = -sign * 1j * omega * decay
+    dww = -1j * sign * omega * ww                                   # local dw/dt
+    eta5 = e[1]
+    z_p = e[0] - x * e[1]
+    he = e[j] if j is not None else zero
+    rel = (-s * (z_p + he), ww)                                     # v_f = w - z_a' (eq. 3.32)
+    # 3/4-chord downwash (eq. 3.45); the drag's vertical part turns with the quarter-chord
+    # flow angle (eq. 3.32, 3.35); added mass with the speed term of eq. 3.37
+    lift = (cl * (rel[0] - U * eta5 - w34_arm * s * eta5), cl * rel[1])
+    fz = (lift[0] + d0_over_u * (rel[0] - qarm * s * eta5), lift[1] + d0_over_u * rel[1])
+    hyd = (fz[0] - ma * U * s * eta5, fz[1] + ma * dww)
+    # force of the strut on the hull: what the foil's hydrodynamics leave after its inertia
+    strut = (hyd[0] - (m + ma) * s * s * (z_p + he) - j12 * s * s * eta5, hyd[1])
+    # surge drag: D0 (1 + 2 u'/U) with u' the change of the flow past the foil, -d eta5' - u_w
+    dfx = (-2.0 * d0_over_u * (-d * s * eta5), -2.0 * d0_over_u * (-uw))
+    # the pitch equation's known part (eq. 3.38, 3.46-3.47), which the locked pitch must hold
+    r1 = (-J * s * s * eta5 - ma * (-b * a * s * s * z_p + U * b * (0.5 - a) * s * eta5)
+          + qarm * (fz[0] - d0_over_u * U * eta5) - m * f.cg_from_pivot_m * s * s * z_p,
+          -ma * b * a * dww + qarm * fz[1])
+    moment = (x * d0_over_u * U * eta5 - d * dfx[0] - x * strut[0] + r1[0] - j12 * s * s * he,
+              -d * dfx[1] - x * strut[1] + r1[1])
+    # hull heave and pitch rows: lhs(X) = wave + foil terms
+    A[0] -= strut[0]
+    F[0] += strut[1]
+    A[1] -= moment[0]
+    F[1] += moment[1]
+    if j is not None:
+        # the foil (eq. 3.59): its spring and damper carry the strut force,
+        # strut = k_z h_e + c_z h_e'
+        A[j] += strut[0] - (c_z * s + f.heave_spring_n_per_m) * he
+        F[j] -= strut[1]
 
 
 def response(strip: StripTheory, hull: HullParams, foils: Mapping[str, FoilParams], *,
              speed_m_s: float, heading: str, lambda_over_l: Iterable[float],
              with_foils: bool = True) -> list[dict]:
-    """Heave RAO eta3/zeta0 and pitch RAO eta5/(k zeta0) at each wavelength ratio lambda/L."""
+    """Heave RAO eta3/zeta0 and pitch RAO eta5/(k zeta0) at each wavelength ratio lambda/L,
+    with the foils fixed to the hull (heave and pitch locked) or removed."""
     L = strip.stations.length_m
-    g, rho = strip.g, strip.rho
     rows = []
     for ratio in lambda_over_l:
         if not ratio > 0.0:
             raise TwinConfigError(f'--lambda-over-l values must be > 0, got {ratio!r}')
         k = 2.0 * math.pi / (ratio * L)
-        omega = math.sqrt(g * k)
+        omega = math.sqrt(strip.g * k)
         strip.check_frequency(omega, 'lambda_over_l')
-        sea = SeaState(amplitudes_m=[1.0], omegas_rad_s=[omega], phases_rad=[0.0],
-                       heading=heading)
-        rate = k * speed_m_s - sea.sign * omega
-        we = max(abs(rate), strip.omega_grid[0])
-        rate = math.copysign(we, rate)
-        rad = strip.radiation(we, speed_m_s)
-        p3, p5, _ = Excitation(strip, sea, froude_krylov_exponent=hull.froude_krylov_exponent
-                               ).phasors(speed_m_s)
-        M = np.array([[hull.mass_kg + rad.a33, rad.a35],
-                      [rad.a53, hull.pitch_inertia_kg_m2 + rad.a55]], complex)
-        B = np.array([[rad.b33, rad.b35], [rad.b53, rad.b55]], complex)
-        c33, c35, c55 = strip.stations.restoring_coefficients(rho, g)
-        C = np.array([[c33, c35], [c35, c55]], complex)
-        F = np.array([p3[0], p5[0]], complex)
-        for f in foils.values():
-            if not with_foils:
-                continue
-            m = f.mass_kg + f.added_mass_kg
-            cl = 0.0
-            if speed_m_s > 1e-6:
-                cabs = abs(complex(theodorsen(we * f.chord_m / (2.0 * speed_m_s))))
-                ar = f.aspect_ratio
-                cl = math.pi * rho * cabs * speed_m_s * f.chord_m * f.span_m * ar / (ar + 2.0)
-            lever = np.array([1.0, -f.x_m])
-            M += m * np.outer(lever, lever)
-            B += cl * np.outer(lever, lever)
-            s = sea.sign
-            w = -s * 1j * omega * math.exp(-k * f.depth_m) * np.exp(1j * k * f.x_m)
-            F += lever * (cl * w + f.added_mass_kg * 1j * rate * w)
-        Z = -rate * rate * M + 1j * rate * B + C
-        X = np.linalg.solve(Z, F)
+        X, rate, _ = _solve(strip, hull, foils if with_foils else {}, omega_rad_s=omega,
+                            speed_m_s=speed_m_s, heading=heading, free={})
         rows.append({'lambda_over_l': float(ratio), 'omega_rad_s': omega,
-                     'encounter_frequency_rad_s': we,
+                     'encounter_frequency_rad_s': abs(rate),
                      'heave_rao': float(abs(X[0])), 'pitch_rao': float(abs(X[1]) / k),
                      'heave_phase_deg': math.degrees(np.angle(X[0])),
                      'pitch_phase_deg': math.degrees(np.angle(X[1]))})
     return rows
+
+
+def recovery_response(strip: StripTheory, hull: HullParams, foils: Mapping[str, FoilParams], *,
+                      frequency_hz: float, heading: str, damping_n_s_m: Mapping[str, float],
+                      speed_m_s: float = 0.0) -> dict:
+    """Linear response with the foils free to heave (recovery mode), per unit wave amplitude.
+
+    Hull heave and pitch plus each foil's relative heave h_e, the base-excited oscillator of
+    eq. 3.59 whose spring and damper, k_z h_e + c_z h_e', push the hull back at the foil's
+    lever arm. At zero speed (the tank's restrained case, section 4.6) only the added-mass
+    terms act on the foils.
+
+    Parameters
+    ----------
+    strip, hull, foils
+        The vessel (``model.build_vessel``); ``hull.pitch_inertia_kg_m2`` excludes the foils.
+    frequency_hz : float
+        Wave frequency [Hz].
+    heading : str
+        'head' or 'following'.
+    damping_n_s_m : mapping foil id -> float
+        Total damping c_z of each foil's relative heave [N s/m] (friction plus generator),
+        one per foil.
+    speed_m_s : float
+        Forward speed U [m/s], >= 0 (towed).
+
+    Returns
+    -------
+    dict
+        ``heave_rao`` |eta3| / zeta0, ``pitch_rao`` |eta5| / (k zeta0), and per foil id
+        ``relative_heave_rao`` |h_e| / zeta0 and ``absorbed_power_w_per_m2``: the mean power
+        taken by the damper, c_z omega_e^2 |h_e|^2 / 2, per zeta0^2 [W/m^2].
+    """
+    if set(damping_n_s_m) != set(foils):
+        raise TwinConfigError(f'damping_n_s_m needs one value per foil {sorted(foils)}, got '
+                              f'{sorted(damping_n_s_m)!r}')
+    for fid, c in damping_n_s_m.items():
+        if not (isinstance(c, (int, float)) and math.isfinite(c) and c >= 0.0):
+            raise TwinConfigError(f'damping_n_s_m[{fid!r}] must be finite and >= 0, got {c!r}')
+    if not (math.isfinite(speed_m_s) and speed_m_s >= 0.0):
+        raise TwinConfigError(f'speed_m_s must be >= 0, got {speed_m_s!r}')
+    omega = 2.0 * math.pi * frequency_hz
+    strip.check_frequency(omega, 'frequency_hz')
+    X, rate, k = _solve(strip, hull, foils, omega_rad_s=omega, speed_m_s=speed_m_s,
+                        heading=heading, free=damping_n_s_m)
+    out = {'frequency_hz': frequency_hz, 'encounter_frequency_rad_s': abs(rate),
+           'heave_rao': float(abs(X[0])), 'pitch_rao': float(abs(X[1]) / k),
+           'relative_heave_rao': {}, 'absorbed_power_w_per_m2': {}}
+    for j, (fid, c) in enumerate(damping_n_s_m.items(), start=2):
+        out['relative_heave_rao'][fid] = float(abs(X[j]))
+        out['absorbed_power_w_per_m2'][fid] = float(0.5 * c * rate * rate * abs(X[j]) ** 2)
+    return out
