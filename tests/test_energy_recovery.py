@@ -69,7 +69,8 @@ def test_large_wave_power_with_friction_is_of_the_thesis_order():
 @pytest.mark.xfail(strict=True, reason='measured 7.6 W without friction against 5.6 W with it '
                    '(x1.36): the PTO force pushes the hull back, which the eq. 3.59 oscillator '
                    'with a prescribed hull motion leaves out; the linear two-body model bounds '
-                   'the factor at 1.55 for any generator damping (see the docstring)')
+                   'the factor at 1.55 for any generator damping, 2.04 for any k_z (see the '
+                   'docstring)')
 def test_removing_friction_multiplies_the_power():
     """Section 5.1: up to about 20 W without friction.
 
@@ -83,8 +84,8 @@ def test_removing_friction_multiplies_the_power():
     The foil model alone reproduces that limit (test_foil.py::
     test_friction_factor_of_the_bare_oscillator). In this case, without friction the hull heaves
     less (0.077 -> 0.064 m) and the relative heave grows only 14 % (fwd) and 22 % (aft). The
-    linear two-body model bounds the factor at 1.55 over the generator's whole range
-    (test_the_hull_reaction_bounds_the_friction_factor).
+    linear two-body model bounds the factor at 1.55 over the generator's whole range, and at
+    2.04 for any k_z (test_the_hull_reaction_bounds_the_friction_factor).
     """
     with_friction = total_power(restrained(0.8, 0.3))
     without = total_power(restrained(0.8, 0.3, 'pto.friction_damping_n_s_m=0'))
@@ -92,28 +93,37 @@ def test_removing_friction_multiplies_the_power():
 
 
 def test_the_hull_reaction_bounds_the_friction_factor():
-    """Why no generator setting reaches the thesis' factor on this vessel.
+    """Why no spring or generator setting reaches the thesis' factor on this vessel.
 
     The linear two-body model (core/rao.py, the engine's small-wave limit; tests/test_rao.py)
     at 0.8 Hz: over the generator's whole range, removing the 100 N s/m friction multiplies the
-    generator's power by 1.55 at most, where the eq. 3.59 oscillator with the hull held still
-    gives ((c_g + c_f) / c_g)^2 = 13.5 at the weakest setting (test_foil.py).
+    generator's power by 1.37-1.55 with the default k_z, and by 2.04 at most for any k_z from
+    50 to 5000 N/m, where the eq. 3.59 oscillator with the hull held still gives
+    ((c_g + c_f) / c_g)^2 = 13.5 at the weakest setting (test_foil.py).
     """
     from wavefoil_twin.core.pto import PtoStepper, damping_range_n_s_m
     from wavefoil_twin.core.rao import recovery_response
-    v = build_vessel(load_config('fleur', ['hull.surge=locked', 'control.mode=recovery',
-                                           'foil.spring_constant_nm_per_rad=1000']))
+    base = ['hull.surge=locked', 'control.mode=recovery', 'foil.spring_constant_nm_per_rad=1000']
+    v = build_vessel(load_config('fleur', base))
     pto = next(s.params for s in v.steppers if isinstance(s, PtoStepper))
-    lo, hi = damping_range_n_s_m(pto)
+    generators = np.geomspace(*damping_range_n_s_m(pto), 9)
 
-    def generator_power(c_g, friction):
-        r = recovery_response(v.strip, v.hull, v.foils, frequency_hz=0.8, heading='head',
-                              damping_n_s_m={f: c_g + friction for f in v.foils})
-        return sum(r['absorbed_power_w_per_m2'].values()) * c_g / (c_g + friction)
-    factors = [generator_power(c, 0.0) / generator_power(c, 100.0)
-               for c in np.geomspace(lo, hi, 9)]
-    print('friction factor over the generator range:', np.round(factors, 3))
-    assert 1.2 < min(factors) and max(factors) < 1.6
+    def factors(k_z):
+        w = build_vessel(load_config('fleur', base + [f'foil.heave_spring_n_per_m={k_z}']),
+                         strip=v.strip)
+
+        def generator_power(c_g, friction):
+            r = recovery_response(w.strip, w.hull, w.foils, frequency_hz=0.8, heading='head',
+                                  damping_n_s_m={f: c_g + friction for f in w.foils})
+            return sum(r['absorbed_power_w_per_m2'].values()) * c_g / (c_g + friction)
+        return [generator_power(c, 0.0) / generator_power(c, 100.0) for c in generators]
+    default = factors(v.foils['fwd'].heave_spring_n_per_m)
+    print('friction factor over the generator range:', np.round(default, 3))
+    assert 1.3 < min(default) and max(default) < 1.6
+    springs = np.geomspace(50.0, 5000.0, 9)
+    worst = max(max(factors(k)) for k in springs)
+    print('largest over k_z 50-5000 N/m:', round(worst, 3))
+    assert worst < 2.1
 
 
 def test_energy_ledger_closes_over_a_run():
