@@ -80,6 +80,12 @@ control:
   mode: propulsion                 # propulsion | recovery | hybrid
   pto_damping_n_s_m: -1.0          # hybrid damping command; -1: none
   speed_setpoint_m_s: -1.0         # hybrid speed hold; -1: none (0 = station keeping)
+  speed_kp_n_s2_m2: 4000.0         # speed hold PI: damping per speed error
+  speed_ki_n_s_m3: 1500.0          #   and per integrated speed error
+  speed_filter_s: 5.0              # low-pass of the measured speed: a few wave periods, so the
+  #                                  loop follows the mean speed, not each wave's surge
+  transition_s: 2.0                # heave lock ramp on a mode change
+  damping_rate_n_s_m_per_s: 500.0  # damping command rate limit
 
 simulation:
   duration_s: 60.0

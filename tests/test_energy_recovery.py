@@ -172,15 +172,42 @@ def test_largest_damping_command_is_stable():
     assert summary['complete'] and abs(summary['mean_speed_m_s']) < 2.0
 
 
-def test_speed_hold_settles_within_10_percent_and_recovers_power():
+@functools.lru_cache(maxsize=None)
+def speed_hold(target: float) -> dict:
+    """FLEUR, 20 N m/rad, 0.06 m head waves at 0.65 Hz, hybrid with a speed setpoint; the
+    summary plus the damping command's mean and spread over the averaging window."""
+    ts, summary = simulate(load_config('fleur', [
+        'foil.spring_constant_nm_per_rad=20', 'control.mode=hybrid',
+        f'control.speed_setpoint_m_s={target}', 'simulation.duration_s=150',
+        'simulation.settle_s=90']))
+    command = ts['control.pto_damping_n_s_m'][ts.t_s >= 90.0]
+    return {**summary, 'command_mean': float(command.mean()), 'command_std': float(command.std())}
+
+
+@pytest.mark.parametrize('target', [0.315, 0.33])
+def test_speed_hold_settles_on_the_setpoint_and_recovers_power(target):
+    """Setpoints between the speeds at the generator's minimum and maximum damping (0.308 and
+    0.338 m/s here, against 0.476 m/s with the foils locked) are held within 1 % (the issue asks
+    for 10 %, which any damping in the range would meet), with a steady damping command."""
     free = run('foil.spring_constant_nm_per_rad=20')['mean_speed_m_s']
-    target = 0.37
     assert target < free
-    s = run('foil.spring_constant_nm_per_rad=20', 'control.mode=hybrid',
-            f'control.speed_setpoint_m_s={target}', 'simulation.duration_s=150',
-            'simulation.settle_s=90')
-    assert s['mean_speed_m_s'] == pytest.approx(target, rel=0.10)
-    assert total_power(s) > 0.05
+    s = speed_hold(target)
+    assert s['mean_speed_m_s'] == pytest.approx(target, rel=0.01)
+    assert total_power(s) > 0.1
+    assert s['command_std'] < 20.0          # N s/m, of a 37-277 N s/m range
+
+
+def test_speed_hold_trades_power_for_speed():
+    slow, fast = speed_hold(0.315), speed_hold(0.33)
+    assert fast['command_mean'] > slow['command_mean'] + 50.0
+    assert total_power(fast) < total_power(slow)
+
+
+def test_unreachable_setpoint_rests_on_the_damping_limit():
+    """Above the speed at maximum damping the command stays at the generator's maximum."""
+    s = speed_hold(0.37)
+    assert s['command_mean'] == pytest.approx(276.5, rel=0.01)
+    assert s['mean_speed_m_s'] == pytest.approx(hybrid(270.0)['mean_speed_m_s'], rel=0.02)
 
 
 def test_mode_switches_are_smooth_and_recorded():

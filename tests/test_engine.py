@@ -43,20 +43,18 @@ def test_non_finite_state_stops_with_subsystem_and_time():
     assert ts.t_s[-1] == pytest.approx(2.99)           # the rows before the failure are kept
 
 
-@pytest.mark.parametrize('spring', [
-    10, 20, pytest.param(40, marks=pytest.mark.xfail(strict=True, reason=(
-        'measured +5.75 % (0.2118 vs 0.2003 m/s; dt 0.005 s: +2.4 %): the Jacobi schedule holds '
-        'each stepper\'s inputs over the step, so the error is first order in dt and largest '
-        'where the stiff foil\'s forces on the hull are largest')))])
+@pytest.mark.parametrize('spring', [10, 20, 40])
 def test_time_step_convergence_thesis_3_3_3(spring):
-    """dt = 0.01 s is within 5 % of dt = 0.001 s on mean speed (thesis 3.3.3); measured +2.75 %
-    (k = 10) and +4.03 % (k = 20), halving with dt."""
+    """dt = 0.01 s is within 5 % of dt = 0.001 s on mean speed (thesis 3.3.3); measured +0.66 %
+    (k = 10), +1.30 % (k = 20) and +1.03 % (k = 40), so 2 % is asserted. Holding the foil forces
+    constant over the step instead of extrapolating them (core/hull.py) gave +2.75, +4.03 and
+    +5.75 %."""
     common = ['simulation.duration_s=40.0', 'simulation.settle_s=20.0',
               f'foil.spring_constant_nm_per_rad={spring}']
     _, coarse = simulate(load_config('fleur', common + ['simulation.dt_s=0.01']))
     _, fine = simulate(load_config('fleur', common + ['simulation.dt_s=0.001']))
     assert fine['mean_speed_m_s'] > 0.05
-    assert coarse['mean_speed_m_s'] == pytest.approx(fine['mean_speed_m_s'], rel=0.05)
+    assert coarse['mean_speed_m_s'] == pytest.approx(fine['mean_speed_m_s'], rel=0.02)
 
 
 def test_simulate_json_has_the_documented_keys(capsys, tmp_path):

@@ -60,7 +60,7 @@ SCHEMA: dict[str, Any] = {
     'control': {'mode': str, 'pto_damping_n_s_m': float, 'speed_setpoint_m_s': float,
                 'min_damping_n_s_m': float, 'max_damping_n_s_m': float, 'transition_s': float,
                 'damping_rate_n_s_m_per_s': float, 'speed_kp_n_s2_m2': float,
-                'speed_ki_n_s_m3': float},
+                'speed_ki_n_s_m3': float, 'speed_filter_s': float},
     'simulation': {'duration_s': float, 'dt_s': float, 'settle_s': float},
 }
 FOIL_ENTRY_KEYS = {'x_m': float, **SCHEMA['foil']}

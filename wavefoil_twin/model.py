@@ -94,9 +94,9 @@ FOIL_SCALING = {'x_m': 1, 'depth_m': 1, 'chord_m': 1, 'span_m': 1, 'cg_from_pivo
 PTO_SCALING = {'emf_constant_v_s_per_m': 1.25, 'pole_width_m': 1, 'inductance_h': 0.5,
                'friction_damping_n_s_m': 2.5}
 # speed-hold gains: damping per speed error (lambda^2), per distance (lambda^1.5), damping rate
-# (lambda^2); the mode transition is a time (lambda^1/2)
+# (lambda^2); the mode transition and the speed filter are times (lambda^1/2)
 CONTROL_SCALING = {'speed_kp_n_s2_m2': 2, 'speed_ki_n_s_m3': 1.5,
-                   'damping_rate_n_s_m_per_s': 2, 'transition_s': 0.5}
+                   'damping_rate_n_s_m_per_s': 2, 'transition_s': 0.5, 'speed_filter_s': 0.5}
 
 
 def froude_scaled(params, exponents: Mapping[str, float], scale: float):

@@ -7,6 +7,14 @@ damping by command, or, with a speed setpoint, by a PI speed-hold loop (a setpoi
 station keeping). More damping stiffens the foil-hull link, so the vessel goes faster and
 recovers less (Fig. 5.13): the loop raises the damping when the vessel is too slow.
 
+The loop acts on the surge speed low-passed over ``speed_filter_s`` (first order). The speed
+swings with every wave (FLEUR in 0.06 m waves: +-0.05 m/s about a 0.33 m/s mean); fed to the
+PI unfiltered, the proportional term threw the damping from one end of the generator's range to
+the other twice a wave period and the mean speed followed the setpoint only loosely. Only the
+speeds between those at the generator's minimum and maximum damping can be held; outside that
+band the command rests at the nearer limit (conditional integration keeps the integral from
+winding up there).
+
 Mode changes are smooth: the heave lock ramps between 0 and 1 over ``transition_s`` and the
 damping command is rate limited, so no force jumps into the foils' integration.
 """
@@ -35,6 +43,7 @@ class ControlParams:
     damping_rate_n_s_m_per_s: float = 500.0
     speed_kp_n_s2_m2: float = 4000.0             # damping per speed error [N s/m per m/s]
     speed_ki_n_s_m3: float = 1500.0              # damping per integrated error [N s/m per m]
+    speed_filter_s: float = 5.0                  # low-pass time constant of the measured speed
 
     def __post_init__(self) -> None:
         validate_command(mode=self.mode)
@@ -45,7 +54,7 @@ class ControlParams:
         if not 0.0 <= self.min_damping_n_s_m < self.max_damping_n_s_m:
             raise TwinConfigError('control damping range must satisfy 0 <= min < max, got '
                                   f'{self.min_damping_n_s_m!r}, {self.max_damping_n_s_m!r}')
-        for key in ('transition_s', 'damping_rate_n_s_m_per_s'):
+        for key in ('transition_s', 'damping_rate_n_s_m_per_s', 'speed_filter_s'):
             if not getattr(self, key) > 0.0:
                 raise TwinConfigError(f'control.{key} must be > 0, got {getattr(self, key)!r}')
 
@@ -83,6 +92,7 @@ class ControlStepper:
         self.lock = 1.0 if params.mode == 'propulsion' else 0.0
         self.damping = self._initial_damping()
         self._integral = 0.0
+        self._speed: float | None = None            # filtered speed; None: take the next one
         self.mode_timeline: list[tuple[float, str]] = [(0.0, self.mode)]
         self._t = 0.0
 
@@ -105,6 +115,7 @@ class ControlStepper:
         if speed_setpoint_m_s is not None:
             self.speed_setpoint = float(speed_setpoint_m_s)
             self._integral = 0.0
+            self._speed = None
 
     def _outputs(self) -> dict[str, float]:
         hybrid = self.mode == 'hybrid'
@@ -134,7 +145,11 @@ class ControlStepper:
         if self.speed_setpoint == NO_COMMAND:
             return min(max(self.damping_command if self.damping_command != NO_COMMAND
                            else self.damping, lo), hi)
-        error = self.speed_setpoint - speed_m_s
+        # backward-Euler first-order filter: stable for any dt
+        if self._speed is None:
+            self._speed = speed_m_s
+        self._speed += (speed_m_s - self._speed) * dt_s / (p.speed_filter_s + dt_s)
+        error = self.speed_setpoint - self._speed
         proposal = self._integral + p.speed_ki_n_s_m3 * error * dt_s
         # conditional integration: stop winding up against a damping limit
         unclipped = lo + p.speed_kp_n_s2_m2 * error + proposal
