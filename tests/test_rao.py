@@ -2,8 +2,9 @@
 
 Foils fixed (propulsion) and free to heave (recovery), at zero speed (the tank's restrained case)
 and towed. At 0.1 mm waves the foils' quadratic terms (lift at zero speed, the drag's change with
-the flow angle) are 0.1 % of the response; the engine's Jacobi coupling is first order in dt, so
-two step sizes are Richardson-extrapolated to dt -> 0 before the comparison.
+the flow angle) are 0.1 % of the response. The engine's remaining time-step error is first order
+(the foils hold the hull's acceleration over a step; 0.3-1.5 % at dt = 0.01 s here), so two step
+sizes are Richardson-extrapolated to dt -> 0 before the comparison.
 """
 import math
 

@@ -3,9 +3,11 @@
 Heave and pitch follow strip theory with coefficients held at the step's encounter frequency;
 surge is driven by the foils' thrust and the Froude-Krylov surge force against the total
 resistance. The foils' forces and moments arrive from the previous step (Jacobi); over the step
-they are extrapolated linearly from their last two values (a first-order hold), which makes the
-hull/foil exchange second order in dt: held constant, the lag cost about 10 % of pitch amplitude
-in recovery mode and 6 % of speed on a stiff spring at the thesis' dt = 0.01 s. The
+they are extrapolated linearly from their last two values (a first-order hold). Held constant,
+that lag cost about 10 % of pitch amplitude in recovery mode and 6 % of speed on a stiff spring
+at the thesis' dt = 0.01 s; what is left (0.5-1.3 %) is first order and comes from the foils
+holding the hull's acceleration over their step (extrapolating that too went unstable at
+speed). The
 extrapolation restarts whenever a foil's heave locks or frees, because force_z then changes
 meaning. Each foil's inertia (its mass plus its heave added mass,
 when locked in heave) enters the mass matrix at the foil's lever arm instead of crossing the
