@@ -57,6 +57,34 @@ def test_time_step_convergence_thesis_3_3_3(spring):
     assert coarse['mean_speed_m_s'] == pytest.approx(fine['mean_speed_m_s'], rel=0.02)
 
 
+RESTRAINED_RECOVERY = ['hull.surge=locked', 'control.mode=recovery', 'waves.frequency_hz=0.8',
+                       'waves.amplitude_m=0.3', 'foil.spring_constant_nm_per_rad=40',
+                       'simulation.duration_s=40.0', 'simulation.settle_s=20.0']
+
+
+def test_recovery_time_step_convergence():
+    """Foils free in heave: dt = 0.01 s is within 1 % of dt = 0.0025 s on power and pitch
+    (measured -0.13 % each). With the foils' forces held over the step it was +3.4 % and
+    -10.6 %: the strut's spring and PTO are stiff, so the hull solves that force itself."""
+    def run(dt):
+        return simulate(load_config('fleur', RESTRAINED_RECOVERY + [f'simulation.dt_s={dt}']))[1]
+    coarse, fine = run(0.01), run(0.0025)
+    power = [sum(p['mean_power_w'] for p in s['pto'].values()) for s in (coarse, fine)]
+    assert power[0] == pytest.approx(power[1], rel=0.01)
+    assert coarse['pitch_amplitude_deg'] == pytest.approx(fine['pitch_amplitude_deg'], rel=0.01)
+
+
+def test_recovery_holds_together_at_the_largest_time_step():
+    """dt = 0.05 s (the largest allowed): completes and stays within 3 % of dt = 0.01 s on power
+    (measured -2 %); with the strut force lagged it diverged above dt = 0.03 s."""
+    def run(dt):
+        return simulate(load_config('fleur', RESTRAINED_RECOVERY + [f'simulation.dt_s={dt}']))[1]
+    big, small = run(0.05), run(0.01)
+    assert big['complete']
+    power = [sum(p['mean_power_w'] for p in s['pto'].values()) for s in (big, small)]
+    assert power[0] == pytest.approx(power[1], rel=0.03)
+
+
 def test_simulate_json_has_the_documented_keys(capsys, tmp_path):
     assert main(['simulate', 'fleur', '--duration', '6', '--set', 'simulation.settle_s=3',
                  '--json', '--out', str(tmp_path)]) == 0

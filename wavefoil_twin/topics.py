@@ -202,7 +202,11 @@ def _foil() -> tuple[Template, ...]:
             F('lift_n', p + 'lift_n', 'N', 'circulatory lift, normal to the chord (to the '
               'flow with foil.lift_direction: flow)'),
             F('drag_n', p + 'drag_n', 'N', 'drag, along the relative flow'),
-            F('angle_of_attack_rad', p + 'angle_of_attack_rad', 'rad', 'angle of attack')),
+            F('angle_of_attack_rad', p + 'angle_of_attack_rad', 'rad', 'angle of attack'),
+            F('strut_stiffness_n_m', p + 'strut_stiffness_n_m', 'N/m', 'k of the strut force '
+              'k h_e + c h_e\' on the hull (0 when locked), solved with the hull\'s motion'),
+            F('strut_damping_n_s_m', p + 'strut_damping_n_s_m', 'N s/m', 'c of the strut force '
+              '(PTO, friction and the engaging lock)')),
             description='Foil {id} hydrodynamics (named scalars).'),
     )
 

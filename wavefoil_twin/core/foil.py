@@ -100,7 +100,7 @@ _OUTPUTS = ('force_x_n', 'force_z_n', 'moment_y_nm', 'inertia_z_kg', 'x_m', 'z_m
             'heave_rate_m_s', 'pitch_rad', 'pitch_rate_rad_s', 'pitch_accel_rad_s2',
             'spring_moment_nm', 'relative_heave_m', 'relative_heave_rate_m_s',
             'relative_heave_accel_m_s2', 'lift_n', 'drag_n', 'angle_of_attack_rad',
-            'pto_force_n')
+            'pto_force_n', 'strut_stiffness_n_m', 'strut_damping_n_s_m')
 
 
 class FoilStepper:
@@ -315,6 +315,11 @@ class FoilStepper:
         self.y = y
         (thd, thdd, hed, hedd), (fx, fz, my, zd, spring, lift, drag, alpha, pto, inertia, xp,
                                  zp) = self._evaluate(hold, dt_s, y)
+        # the strut's coefficients, k h_e + c h_e', so the hull can solve it with its own motion
+        k_strut = c_strut = 0.0
+        if lock < 1.0:
+            k_strut = p.heave_spring_n_per_m + lock * LOCK_STIFFNESS_N_M
+            c_strut = cz + lock * LOCK_DAMPING_N_S_M
         values = (fx, fz, my, inertia, xp, zp + y[2], zd, y[0], thd, thdd, -spring, y[2], hed,
-                  hedd, lift, drag, alpha, pto)
+                  hedd, lift, drag, alpha, pto, k_strut, c_strut)
         return dict(zip(self._keys, values))

@@ -3,15 +3,18 @@
 Heave and pitch follow strip theory with coefficients held at the step's encounter frequency;
 surge is driven by the foils' thrust and the Froude-Krylov surge force against the total
 resistance. The foils' forces and moments arrive from the previous step (Jacobi); over the step
-they are extrapolated linearly from their last two values (a first-order hold). Held constant,
-that lag cost about 10 % of pitch amplitude in recovery mode and 6 % of speed on a stiff spring
-at the thesis' dt = 0.01 s; what is left (0.5-1.3 %) is first order and comes from the foils
-holding the hull's acceleration over their step (extrapolating that too went unstable at
-speed). The
-extrapolation restarts whenever a foil's heave locks or frees, because force_z then changes
-meaning. Each foil's inertia (its mass plus its heave added mass,
-when locked in heave) enters the mass matrix at the foil's lever arm instead of crossing the
-hull/foil boundary as a lagged force (DESIGN "coupling stability"): the foils pass it as
+they are extrapolated linearly from their last two values (a first-order hold). A foil free in
+heave pushes on the hull through its strut, k h_e + c h_e' (heave spring, PTO and friction):
+the foil sends k and c, and the hull solves that force with its own motion inside the step (the
+foil's side extrapolated from its heave rate and acceleration), so the stiff link is implicit
+for the hull (DESIGN "coupling stability"). Held constant, the foil forces cost about 10 % of
+pitch amplitude in recovery mode and 6 % of speed on a stiff spring at the thesis' dt = 0.01 s;
+recovery runs now hold together up to dt = 0.05 s (they blew up above 0.03 s). What is left is
+first order and comes from the foils holding the hull's acceleration over their step
+(extrapolating that as well went unstable at speed). The extrapolation restarts whenever a
+foil's heave locks or frees, because force_z then changes meaning. A locked foil's inertia (its
+mass plus its heave added mass) enters the mass matrix at the foil's lever arm instead of
+crossing the hull/foil boundary as a lagged force: the foils pass it as
 ``foil.<id>.inertia_z_kg``.
 """
 from __future__ import annotations
@@ -100,6 +103,8 @@ class _Held:
     fade: tuple | None = None          # crossfade: (t0, duration, old sea, old p3, p5, p1)
     t0: float = 0.0                    # start of the step
     slope: tuple[float, float, float] = (0.0, 0.0, 0.0)    # d(fz, my, fx)/dt [N/s, N m/s, N/s]
+    # free foils: (x, d, k, c, F0, v_a, a_a, z_P0, z_P0') each, the strut solved with the hull
+    struts: tuple[tuple[float, ...], ...] = ()
 
 
 class HullStepper:
@@ -120,7 +125,10 @@ class HullStepper:
         self.substeps = substeps
         self.foil_ids = tuple(f.foil_id for f in params.foils)
         self.input_signals = tuple(f'foil.{f}.{q}' for f in self.foil_ids for q in
-                                   ('force_x_n', 'force_z_n', 'moment_y_nm', 'inertia_z_kg'))
+                                   ('force_x_n', 'force_z_n', 'moment_y_nm', 'inertia_z_kg',
+                                    'strut_stiffness_n_m', 'strut_damping_n_s_m',
+                                    'heave_rate_m_s', 'relative_heave_accel_m_s2'))
+        self._accel = (0.0, 0.0)            # heave and pitch accelerations at the step start
         self._theodorsen = TheodorsenTable()
         self._peak = int(np.argmax(sea.amplitudes_m))
         u0 = params.towed_speed_m_s if params.surge == 'towed' else (
@@ -172,13 +180,22 @@ class HullStepper:
         rad = self.strip.radiation(we, U)
         m_tot, mx, mxx, fz, my, fx = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         inertias = tuple(inputs[f'foil.{f.foil_id}.inertia_z_kg'] for f in p.foils)
+        struts = []
         for f, m in zip(p.foils, inertias):
             m_tot += m
             mx += m * f.x_m
             mxx += m * f.x_m * f.x_m
-            fz += inputs[f'foil.{f.foil_id}.force_z_n']
-            my += inputs[f'foil.{f.foil_id}.moment_y_nm']
-            fx += inputs[f'foil.{f.foil_id}.force_x_n']
+            fid = f.foil_id
+            force_z = inputs[f'foil.{fid}.force_z_n']
+            my += inputs[f'foil.{fid}.moment_y_nm']
+            fx += inputs[f'foil.{fid}.force_x_n']
+            if m > 0.0:
+                fz += force_z
+                continue
+            strut = self._strut(f, force_z, inputs)
+            struts.append(strut)
+            # the strut's own moment is recomputed with the hull's motion inside the step
+            my += strut[4] * (f.x_m * math.cos(self.y[4]) - f.depth_m * math.sin(self.y[4]))
         m11 = p.mass_kg + rad.a33 + m_tot
         m12 = rad.a35 - mx
         m21 = rad.a53 - mx
@@ -193,7 +210,7 @@ class HullStepper:
                  + appendage_resistance_n(Uc, p.resistance)) / (Uc * abs(Uc))
         slope = self._force_slope(fz, my, fx, tuple(m > 0.0 for m in inertias))
         held = _Held(minv, rad, self.c, fz, my, fx, raw, p3, p5, p1, self.sea.is_regular, c_res,
-                     t0=self._t_hold, slope=slope)
+                     t0=self._t_hold, slope=slope, struts=tuple(struts))
         if self._fade is not None:
             old_sea, old_excitation, t0, duration = self._fade
             if self._t_hold >= t0 + duration:
@@ -201,6 +218,27 @@ class HullStepper:
             else:
                 held.fade = (t0, duration, old_sea, *old_excitation.phasors(U))
         return held
+
+    def _strut(self, f: FoilLever, force_z: float, inputs) -> tuple[float, ...]:
+        """What the hull needs to solve a free foil's strut force with its own motion.
+
+        The strut force k h_e + c h_e' (spring, PTO and friction, and the lock's engaging
+        spring-damper) is F0 at the step start; inside the step h_e changes by the foil's
+        motion, extrapolated from its absolute heave rate v_a and acceleration a_a, minus the
+        hull's own motion at the pivot, which the hull integrates implicitly.
+        """
+        fid = f.foil_id
+        _, _, h, hd, q, qd = self.y
+        hdd, qdd = self._accel
+        x, d = f.x_m, f.depth_m
+        sq, cq = math.sin(q), math.cos(q)
+        z_p = h - x * sq - d * cq
+        z_pd = hd + (-x * cq + d * sq) * qd
+        z_pdd = hdd - x * (cq * qdd - sq * qd * qd) + d * (sq * qdd + cq * qd * qd)
+        return (x, d, inputs[f'foil.{fid}.strut_stiffness_n_m'],
+                inputs[f'foil.{fid}.strut_damping_n_s_m'], force_z,
+                inputs[f'foil.{fid}.heave_rate_m_s'],
+                z_pdd + inputs[f'foil.{fid}.relative_heave_accel_m_s2'], z_p, z_pd)
 
     def _force_slope(self, fz: float, my: float, fx: float,
                      locked: tuple[bool, ...]) -> tuple[float, float, float]:
@@ -258,8 +296,18 @@ class HullStepper:
         rad, (c33, c35, c55) = held.rad, held.c
         tau = t - held.t0
         dfz, dmy, dfx = held.slope
-        r3 = f3 + held.fz + dfz * tau - rad.b33 * hd - rad.b35 * qd - c33 * h - c35 * q
-        r5 = f5 + held.my + dmy * tau - rad.b53 * hd - rad.b55 * qd - c35 * h - c55 * q
+        fz, my = held.fz + dfz * tau, held.my + dmy * tau
+        if held.struts:
+            sq, cq = math.sin(q), math.cos(q)
+            for x_f, d_f, k, c, f0, v_a, a_a, z_p0, z_pd0 in held.struts:
+                z_p = h - x_f * sq - d_f * cq
+                z_pd = hd + (-x_f * cq + d_f * sq) * qd
+                force = (f0 + k * (v_a * tau + 0.5 * a_a * tau * tau - (z_p - z_p0))
+                         + c * (a_a * tau - (z_pd - z_pd0)))
+                fz += force
+                my -= (x_f * cq - d_f * sq) * force
+        r3 = f3 + fz - rad.b33 * hd - rad.b35 * qd - c33 * h - c35 * q
+        r5 = f5 + my - rad.b53 * hd - rad.b55 * qd - c35 * h - c55 * q
         a, b, c, d = held.minv
         h_acc = a * r3 + b * r5
         q_acc = c * r3 + d * r5
@@ -297,6 +345,7 @@ class HullStepper:
         self.y = y
         t1 = t_s + dt_s
         d = self._rhs(held, t1, y)
+        self._accel = (d[3], d[5])
         U = y[1]
         res = (still_water_resistance_n(U, self.p.resistance)
                + appendage_resistance_n(U, self.p.resistance) + held.raw)
