@@ -66,7 +66,7 @@ def test_large_wave_power_with_friction_is_of_the_thesis_order():
     assert 2.0 <= total_power(restrained(0.8, 0.3)) <= 8.0
 
 
-@pytest.mark.xfail(strict=True, reason='measured 7.6 W without friction against 5.6 W with it '
+@pytest.mark.xfail(strict=True, reason='measured 7.3 W without friction against 5.4 W with it '
                    '(x1.36): the PTO force pushes the hull back, which the eq. 3.59 oscillator '
                    'with a prescribed hull motion leaves out; the linear two-body model bounds '
                    'the factor at 1.55 for any generator damping, 2.04 for any k_z (see the '
@@ -74,7 +74,8 @@ def test_large_wave_power_with_friction_is_of_the_thesis_order():
 def test_removing_friction_multiplies_the_power():
     """Section 5.1: up to about 20 W without friction.
 
-    Ratios measured with other physics switched off (probe scripts, same case): foil drag off
+    Ratios measured with other physics switched off (probe scripts, same case, with the strut
+    force still lagged; the full model's ratio was 1.36 then and is 1.36 now): foil drag off
     1.34, circulatory lift off 1.36, both off 1.30, rigid foil pitch 1.37, k_z 100-2000 N/m
     1.54-1.23, hull motion prescribed from the friction run 1.31. Only the bare base-excited
     oscillator of eq. 3.59 (rigid pitch, no lift, no drag, hull motion prescribed, k_z = 1180
@@ -83,7 +84,7 @@ def test_removing_friction_multiplies_the_power():
     brings 13.4 down to 1.64. The thesis' factor needs a weak generator and no hull reaction.
     The foil model alone reproduces that limit (test_foil.py::
     test_friction_factor_of_the_bare_oscillator). In this case, without friction the hull heaves
-    less (0.077 -> 0.064 m) and the relative heave grows only 14 % (fwd) and 22 % (aft). The
+    less (0.078 -> 0.065 m) and the relative heave grows only 14 % (fwd) and 22 % (aft). The
     linear two-body model bounds the factor at 1.55 over the generator's whole range, and at
     2.04 for any k_z (test_the_hull_reaction_bounds_the_friction_factor).
     """

@@ -105,7 +105,7 @@ class PtoParams:
         c_pto = 247 N s/m at 0.47 ohm, within a small factor of the 100 N s/m friction that the
         thesis found changed the tank response considerably (section 4.6.3), which a much larger
         e_c would contradict. Calibrated, with generator_efficiency, to the restrained mean power
-        of thesis 5.1 (4 W at 0.3 m, 0.8 Hz; the model gives 5.6 W) while c_pto, and so the
+        of thesis 5.1 (4 W at 0.3 m, 0.8 Hz; the model gives 5.4 W) while c_pto, and so the
         achievable damping range of the speed controller, stays where it was calibrated against
         the speed-power trade-off of Fig. 5.13.
     pole_width_m : float
