@@ -96,11 +96,11 @@ def test_removing_friction_multiplies_the_power():
 def test_the_hull_reaction_bounds_the_friction_factor():
     """Why no spring or generator setting reaches the thesis' factor on this vessel.
 
-    The linear two-body model (core/rao.py, the engine's small-wave limit; tests/test_rao.py)
-    at 0.8 Hz: over the generator's whole range, removing the 100 N s/m friction multiplies the
-    generator's power by 1.37-1.55 with the default k_z, and by 2.04 at most for any k_z from
-    50 to 5000 N/m, where the eq. 3.59 oscillator with the hull held still gives
-    ((c_g + c_f) / c_g)^2 = 13.5 at the weakest setting (test_foil.py).
+    The linear two-body model (core/rao.py, the engine's small-wave limit for foils held rigid
+    in pitch; tests/test_rao.py) at 0.8 Hz: over the generator's whole range, removing the
+    100 N s/m friction multiplies the generator's power by 1.37-1.55 with the default k_z, and
+    by 2.04 at most for any k_z from 50 to 5000 N/m, where the eq. 3.59 oscillator with the
+    hull held still gives ((c_g + c_f) / c_g)^2 = 13.5 at the weakest setting (test_foil.py).
     """
     from wavefoil_twin.core.pto import PtoStepper, damping_range_n_s_m
     from wavefoil_twin.core.rao import recovery_response

@@ -109,10 +109,10 @@ def test_rao_json(capsys):
 def test_rao_recovery_json(capsys):
     """Foils free in heave at a commanded generator damping: it is realised exactly (inside the
     range), and the load gets the generator's share of the damper work times eta R_L/(R_L+R_i)."""
-    assert main(['rao', 'fleur', '--recovery', '--lambda-over-l', '1.5',
-                 '--set', 'control.pto_damping_n_s_m=150', '--json']) == 0
+    assert main(['rao', 'fleur', '--recovery', '--lambda-over-l', '1.5', '--set',
+                 'control.mode=hybrid', '--set', 'control.pto_damping_n_s_m=150', '--json']) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out['foils'] == 'free'
+    assert out['foils'] == 'free' and not out['damping_command_clipped']
     assert out['generator_damping_n_s_m'] == {'fwd': pytest.approx(150.0),
                                               'aft': pytest.approx(150.0)}
     assert out['damping_n_s_m']['fwd'] == pytest.approx(250.0)
@@ -124,8 +124,29 @@ def test_rao_recovery_json(capsys):
             row['absorbed_power_w_per_m2'][f] * 150.0 / 250.0 * 0.4 * r_load / (r_load + 3.0))
 
 
+@pytest.mark.parametrize('mode, command, generator, clipped', [
+    ('recovery', 150.0, 247.06, False),    # as the engine: a command acts in hybrid mode only
+    ('hybrid', 1e9, 276.55, True),         # clipped at the minimum load resistance
+])
+def test_rao_recovery_realises_the_pto_as_the_engine_does(capsys, mode, command, generator,
+                                                          clipped):
+    assert main(['rao', 'fleur', '--recovery', '--lambda-over-l', '1.5', '--set',
+                 f'control.mode={mode}', '--set', f'control.pto_damping_n_s_m={command}',
+                 '--json']) == 0
+    captured = capsys.readouterr()
+    out = json.loads(captured.out)
+    assert out['generator_damping_n_s_m']['fwd'] == pytest.approx(generator, abs=0.01)
+    assert out['damping_command_clipped'] is clipped
+    assert 'soft enough to pitch in the time domain' in captured.err
+
+
 @pytest.mark.parametrize('args, match', [
     (['--no-foils'], '--recovery frees the foils, --no-foils removes them'),
+    (['--lambda-over-l', ','], "--lambda-over-l needs at least one value, got ','"),
+    (['--lambda-over-l', '0.01'], r'--lambda-over-l values must be in [0.0279, 157] '
+                                  r'(the hull coefficient table), got 0.01'),
+    (['--speed', '3.2', '--heading', 'following', '--lambda-over-l', '3'],
+     'gives an encounter frequency of 0.056 rad/s, below the hull coefficient table'),
     (['--set', 'control.mode=hybrid', '--set', 'control.speed_setpoint_m_s=0.3'],
      'rao --recovery needs a fixed PTO setting'),
 ])

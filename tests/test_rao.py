@@ -21,21 +21,21 @@ ZETA_M = 1e-4
 RIGID = 'foil.spring_constant_nm_per_rad=1000'      # pitch held rigid, as the linear model is
 
 
-def vessel(f_hz, mode, speed, *extra):
+def vessel(f_hz, mode, speed, heading, *extra):
     surge = ['hull.surge=locked'] if speed == 0.0 else [
         'hull.surge=towed', f'hull.towed_speed_m_s={speed}']
     return build_vessel(load_config('fleur', surge + [
-        f'control.mode={mode}', RIGID, f'waves.frequency_hz={f_hz}',
+        f'control.mode={mode}', RIGID, f'waves.frequency_hz={f_hz}', f'waves.heading={heading}',
         f'waves.amplitude_m={ZETA_M}', *extra]))
 
 
-def time_domain(f_hz, mode, speed, dt, *extra, settled_periods=8):
-    """Encounter-frequency amplitudes: heave/zeta, pitch/(k zeta) and h_e/zeta of each foil,
-    and the damping the PTOs applied."""
-    v = vessel(f_hz, mode, speed, *extra)
+def time_domain(f_hz, mode, speed, heading, dt, *extra, settled_periods=8):
+    """Encounter-frequency amplitudes: heave/zeta, pitch/(k zeta), h_e/zeta of each foil and
+    the damper's mean power per zeta^2 of each foil (from the time series), and the damping."""
+    v = vessel(f_hz, mode, speed, heading, *extra)
     w = 2.0 * math.pi * f_hz
     k = w * w / 9.81
-    we = k * speed + w                                          # head waves
+    we = abs(k * speed + (w if heading == 'head' else -w))
     n = round(settled_periods * 2.0 * math.pi / we / dt)
     ts = engine.run(v.steppers, 2.0 * settled_periods / f_hz + n * dt, dt)
     e = np.exp(-1j * we * ts.t_s[-n:])
@@ -44,12 +44,15 @@ def time_domain(f_hz, mode, speed, dt, *extra, settled_periods=8):
         return float(abs(2.0 / n * np.sum(ts[name][-n:] * e)))
     out = [amplitude('hull.heave_m') / ZETA_M, amplitude('hull.pitch_rad') / (k * ZETA_M)]
     out += [amplitude(f'foil.{f}.relative_heave_m') / ZETA_M for f in ('fwd', 'aft')]
+    out += [float(np.mean(ts[f'pto.{f}.damping_n_s_m'][-n:]
+                          * ts[f'foil.{f}.relative_heave_rate_m_s'][-n:] ** 2)) / ZETA_M ** 2
+            for f in ('fwd', 'aft')]
     return np.array(out), {f: float(ts[f'pto.{f}.damping_n_s_m'][-1]) for f in ('fwd', 'aft')}
 
 
-def extrapolated(f_hz, mode, speed, *extra):
-    coarse, _ = time_domain(f_hz, mode, speed, 0.005, *extra)
-    fine, damping = time_domain(f_hz, mode, speed, 0.0025, *extra)
+def extrapolated(f_hz, mode, speed, heading, *extra):
+    coarse, _ = time_domain(f_hz, mode, speed, heading, 0.005, *extra)
+    fine, damping = time_domain(f_hz, mode, speed, heading, 0.0025, *extra)
     return 2.0 * fine - coarse, damping
 
 
@@ -57,31 +60,37 @@ def converges(limit, expected):
     assert limit == pytest.approx(expected, rel=5e-3, abs=1e-4)
 
 
-@pytest.mark.parametrize('f_hz, speed', [(0.8, 0.0), (1.0, 0.0), (0.65, 0.4), (0.8, 0.6)])
-def test_engine_converges_to_the_fixed_foil_rao(f_hz, speed):
-    limit, _ = extrapolated(f_hz, 'propulsion', speed)
-    v = vessel(f_hz, 'propulsion', speed)
+@pytest.mark.parametrize('f_hz, speed, heading, extra', [
+    (0.8, 0.0, 'head', ()), (1.0, 0.0, 'head', ()), (0.65, 0.4, 'head', ()),
+    (0.8, 0.6, 'head', ()), (0.65, 0.4, 'following', ()),
+    (0.65, 0.4, 'head', ('foil.lift_deficiency=steady',))])
+def test_engine_converges_to_the_fixed_foil_rao(f_hz, speed, heading, extra):
+    limit, _ = extrapolated(f_hz, 'propulsion', speed, heading, *extra)
+    v = vessel(f_hz, 'propulsion', speed, heading, *extra)
     lam = 2.0 * math.pi * 9.81 / (2.0 * math.pi * f_hz) ** 2
-    row = response(v.strip, v.hull, v.foils, speed_m_s=speed, heading='head',
+    row = response(v.strip, v.hull, v.foils, speed_m_s=speed, heading=heading,
                    lambda_over_l=[lam / v.strip.stations.length_m])[0]
     converges(limit[:2], [row['heave_rao'], row['pitch_rao']])
 
 
-@pytest.mark.parametrize('f_hz, speed, friction', [(0.6, 0.0, 100.0), (0.8, 0.0, 100.0),
-                                                   (0.8, 0.0, 0.0), (0.65, 0.4, 100.0)])
-def test_engine_converges_to_the_free_foil_response(f_hz, speed, friction):
+@pytest.mark.parametrize('f_hz, speed, heading, friction', [
+    (0.6, 0.0, 'head', 100.0), (0.8, 0.0, 'head', 100.0), (0.8, 0.0, 'head', 0.0),
+    (0.65, 0.4, 'head', 100.0), (0.8, 0.6, 'head', 100.0), (0.65, 0.4, 'following', 100.0)])
+def test_engine_converges_to_the_free_foil_response(f_hz, speed, heading, friction):
     extra = (f'pto.friction_damping_n_s_m={friction}',)
-    limit, damping = extrapolated(f_hz, 'recovery', speed, *extra)
-    v = vessel(f_hz, 'recovery', speed, *extra)
-    fd = recovery_response(v.strip, v.hull, v.foils, frequency_hz=f_hz, heading='head',
+    limit, damping = extrapolated(f_hz, 'recovery', speed, heading, *extra)
+    v = vessel(f_hz, 'recovery', speed, heading, *extra)
+    fd = recovery_response(v.strip, v.hull, v.foils, frequency_hz=f_hz, heading=heading,
                            damping_n_s_m=damping, speed_m_s=speed)
-    converges(limit, [fd['heave_rao'], fd['pitch_rao'],
-                                    fd['relative_heave_rao']['fwd'],
-                                    fd['relative_heave_rao']['aft']])
+    converges(limit[:4], [fd['heave_rao'], fd['pitch_rao'], fd['relative_heave_rao']['fwd'],
+                          fd['relative_heave_rao']['aft']])
+    # the damper's work from the time series: checks the encounter frequency in the power
+    assert limit[4:] == pytest.approx([fd['absorbed_power_w_per_m2'][f] for f in ('fwd', 'aft')],
+                                      rel=1e-2)
 
 
 def test_a_stiff_heave_spring_gives_the_fixed_foil_rao():
-    v = vessel(0.8, 'recovery', 0.3, 'foil.heave_spring_n_per_m=1e10')
+    v = vessel(0.8, 'recovery', 0.3, 'head', 'foil.heave_spring_n_per_m=1e10')
     fd = recovery_response(v.strip, v.hull, v.foils, frequency_hz=0.8, heading='head',
                            damping_n_s_m={'fwd': 0.0, 'aft': 0.0}, speed_m_s=0.3)
     lam = 9.81 / (2.0 * math.pi * 0.8 ** 2)
@@ -93,7 +102,7 @@ def test_a_stiff_heave_spring_gives_the_fixed_foil_rao():
 
 
 def test_absorbed_power_is_the_damper_work():
-    v = vessel(0.8, 'recovery', 0.0)
+    v = vessel(0.8, 'recovery', 0.0, 'head')
     fd = recovery_response(v.strip, v.hull, v.foils, frequency_hz=0.8, heading='head',
                            damping_n_s_m={'fwd': 300.0, 'aft': 50.0})
     w = 2.0 * math.pi * 0.8
@@ -110,6 +119,6 @@ def test_absorbed_power_is_the_damper_work():
      'speed_m_s must be >= 0, got -0.1'),
 ])
 def test_bad_arguments_are_refused(kwargs, match):
-    v = vessel(0.8, 'recovery', 0.0)
+    v = vessel(0.8, 'recovery', 0.0, 'head')
     with pytest.raises(TwinConfigError, match=match):
         recovery_response(v.strip, v.hull, v.foils, frequency_hz=0.8, heading='head', **kwargs)

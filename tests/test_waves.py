@@ -34,6 +34,23 @@ def test_orbital_flow_is_divergence_free_and_matches_the_surface(heading, x, z, 
     assert sea.orbital(x, z, t)[3] == pytest.approx((w2 - w1) / (2 * h), rel=1e-6, abs=1e-9)
 
 
+@pytest.mark.parametrize('sea', [
+    SeaState.regular(amplitude_m=0.06, frequency_hz=0.65, heading='head', ramp_periods=0.0),
+    SeaState.regular(amplitude_m=0.06, frequency_hz=0.8, heading='following', ramp_periods=0.0),
+    SeaState.jonswap(hs_m=0.2, tp_s=1.5, n_components=20, seed=5, ramp_s=0.0)],
+    ids=['head', 'following', 'jonswap'])
+@pytest.mark.parametrize('speed', [0.0, 0.4, 1.5])
+def test_orbital_accelerations_follow_a_point_under_way(sea, speed):
+    """The rate of change a foil moving at U sees (v_f' of eq. 3.37): d/dt of the flow sampled
+    at x0 + U t."""
+    x0, z, t, h = 0.7, -0.25, 6.3, 1e-5
+    ahead = sea.orbital(x0 + speed * (t + h), z, t + h)
+    behind = sea.orbital(x0 + speed * (t - h), z, t - h)
+    _, _, du, dw = sea.orbital(x0 + speed * t, z, t, speed)
+    assert du == pytest.approx((ahead[0] - behind[0]) / (2 * h), rel=1e-6, abs=1e-8)
+    assert dw == pytest.approx((ahead[1] - behind[1]) / (2 * h), rel=1e-6, abs=1e-8)
+
+
 def test_horizontal_orbital_velocity_points_along_propagation_under_a_crest():
     for heading, sign in (('head', -1.0), ('following', 1.0)):
         sea = SeaState.regular(amplitude_m=0.1, frequency_hz=0.5, heading=heading,

@@ -72,6 +72,10 @@ def cmd_rao(args) -> int:
     except ValueError:
         raise TwinConfigError(f'--lambda-over-l takes comma-separated numbers, got '
                               f'{args.lambda_over_l!r}') from None
+    if not ratios:
+        raise TwinConfigError(f'--lambda-over-l needs at least one value, got '
+                              f'{args.lambda_over_l!r}')
+    _check_wavelengths(vessel.strip, ratios)
     if not (math.isfinite(args.speed) and args.speed >= 0.0):
         raise TwinConfigError(f'--speed must be >= 0 m/s, got {args.speed!r}')
     if args.recovery:
@@ -81,6 +85,9 @@ def cmd_rao(args) -> int:
         return _rao_recovery(args, cfg, vessel, ratios)
     rows = response(vessel.strip, vessel.hull, vessel.foils, speed_m_s=args.speed,
                     heading=args.heading, lambda_over_l=ratios, with_foils=not args.no_foils)
+    note = None if args.no_foils else _pitch_held_note(vessel)
+    if note:
+        print(note, file=sys.stderr)
     if args.json:
         print(json.dumps({'speed_m_s': args.speed, 'heading': args.heading,
                           'foils': 'removed' if args.no_foils else 'fixed', 'rao': rows},
@@ -91,6 +98,30 @@ def cmd_rao(args) -> int:
             print(f"{r['lambda_over_l']:9.3f} {r['encounter_frequency_rad_s']:8.3f} "
                   f"{r['heave_rao']:7.3f} {r['pitch_rao']:8.3f}")
     return 0
+
+
+def _check_wavelengths(strip, ratios) -> None:
+    """Every lambda/L inside the hull coefficient table, or a TwinConfigError naming it."""
+    L, g = strip.stations.length_m, strip.g
+    lo, hi = strip.omega_range_rad_s
+    # lambda = 2 pi g / omega^2 in deep water
+    r_lo, r_hi = 2.0 * math.pi * g / (hi * hi * L), 2.0 * math.pi * g / (lo * lo * L)
+    for r in ratios:
+        if not (math.isfinite(r) and r_lo <= r <= r_hi):
+            raise TwinConfigError(f'--lambda-over-l values must be in [{r_lo:.3g}, {r_hi:.3g}] '
+                                  f'(the hull coefficient table), got {r!r}')
+
+
+def _pitch_held_note(vessel) -> str | None:
+    """The frequency domain holds each foil at the hull's pitch; say so when the config's
+    spring would let it pitch in the time domain."""
+    from wavefoil_twin.core.foil import FoilStepper
+    soft = [f for f, p in vessel.foils.items() if not FoilStepper(f, p).pitch_rigid]
+    if not soft:
+        return None
+    return ('note: the frequency domain holds the foils at the hull\'s pitch; the springs of '
+            f'{", ".join(soft)} are soft enough to pitch in the time domain '
+            '(sqrt(k_theta/J) < 12 rad/s), so simulate will differ')
 
 
 def _rao_recovery(args, cfg, vessel, ratios) -> int:
@@ -107,8 +138,11 @@ def _rao_recovery(args, cfg, vessel, ratios) -> int:
         raise TwinConfigError('rao --recovery needs a fixed PTO setting: '
                               'control.speed_setpoint_m_s is a speed-hold loop; give '
                               'control.pto_damping_n_s_m instead')
+    # as the engine: the command acts in hybrid mode only, otherwise the configured load
     command = control.get('pto_damping_n_s_m', NO_COMMAND)
-    command = math.nan if command == NO_COMMAND else float(command)
+    if control.get('mode', 'propulsion') != 'hybrid' or command == NO_COMMAND:
+        command = math.nan
+    command = float(command)
     ptos = {s.foil_id: s.params for s in vessel.steppers if isinstance(s, PtoStepper)}
     setting = {}                 # foil -> (total damping, generator damping, load share)
     for f, p in ptos.items():
@@ -116,11 +150,11 @@ def _rao_recovery(args, cfg, vessel, ratios) -> int:
         c_gen = equivalent_damping_n_s_m(p, r_load)
         share = p.generator_efficiency * r_load / (r_load + p.internal_resistance_ohm)
         setting[f] = (p.friction_damping_n_s_m + c_gen, c_gen, share)
+    clipped = not math.isnan(command) and any(
+        abs(c[1] - command) > 1e-9 * max(1.0, command) for c in setting.values())
     L, g = vessel.strip.stations.length_m, vessel.strip.g
     rows = []
     for ratio in ratios:
-        if not ratio > 0.0:
-            raise TwinConfigError(f'--lambda-over-l values must be > 0, got {ratio!r}')
         f_hz = math.sqrt(g * 2.0 * math.pi / (ratio * L)) / (2.0 * math.pi)
         r = recovery_response(vessel.strip, vessel.hull, vessel.foils, frequency_hz=f_hz,
                               heading=args.heading, speed_m_s=args.speed,
@@ -130,19 +164,28 @@ def _rao_recovery(args, cfg, vessel, ratios) -> int:
             f: r['absorbed_power_w_per_m2'][f] * c_gen / c_tot * share
             for f, (c_tot, c_gen, share) in setting.items()}
         rows.append(r)
+    note = _pitch_held_note(vessel)
+    if note:
+        print(note, file=sys.stderr)
     if args.json:
         print(json.dumps({'speed_m_s': args.speed, 'heading': args.heading, 'foils': 'free',
+                          'foil_pitch': 'held at the hull pitch',
                           'damping_n_s_m': {f: c[0] for f, c in setting.items()},
                           'generator_damping_n_s_m': {f: c[1] for f, c in setting.items()},
-                          'rao': rows}, indent=2))
+                          'damping_command_clipped': clipped, 'rao': rows}, indent=2))
         return 0
     print("foils held at the hull's pitch, free in heave; damping (friction + generator) "
           + ', '.join(f'{f} {c[0]:.1f} N s/m' for f, c in setting.items()))
+    if clipped:
+        print(f'generator damping commanded {command:g} N s/m, realised '
+              + ', '.join(f'{f} {c[1]:.1f}' for f, c in setting.items())
+              + ' N s/m (clipped to what the load resistance range allows)')
     ids = list(setting)
-    print(f"{'lambda/L':>9} {'f [Hz]':>7} {'heave':>7} {'pitch/k':>8} "
+    print(f"{'lambda/L':>9} {'f [Hz]':>7} {'omega_e':>8} {'heave':>7} {'pitch/k':>8} "
           + ' '.join(f"{'h_e ' + f:>8}" for f in ids) + f" {'P_load/z^2':>11}")
     for r in rows:
-        print(f"{r['lambda_over_l']:9.3f} {r['frequency_hz']:7.3f} {r['heave_rao']:7.3f} "
+        print(f"{r['lambda_over_l']:9.3f} {r['frequency_hz']:7.3f} "
+              f"{r['encounter_frequency_rad_s']:8.3f} {r['heave_rao']:7.3f} "
               f"{r['pitch_rao']:8.3f} "
               + ' '.join(f"{r['relative_heave_rao'][f]:8.3f}" for f in ids)
               + f" {sum(r['load_power_w_per_m2'].values()):11.2f}")

@@ -10,7 +10,8 @@ k_z and damping c_z (recovery, eq. 3.59), which adds its relative heave h_e to X
 The foil terms are the first-order part of the time-domain foil model (core/foil.py), term by
 term, so this is the small-wave limit of the engine (tests/test_rao.py checks it):
 
-- added mass (eq. 3.37-3.38) with the local wave acceleration dw/dt, as the time domain takes it;
+- added mass (eq. 3.37-3.38) with the wave acceleration the foil sees under way (v_f' of eq.
+  3.37, at the encounter rate);
 - circulatory lift (eq. 3.42-3.45) at the 3/4-chord downwash with |C(k)| at the encounter
   frequency, pi rho |C| U c s AR/(AR+2) (w - z' - U eta5 - (c/4)(1 - 2a) eta5'), which vanishes at
   zero speed;
@@ -55,8 +56,13 @@ def _solve(strip: StripTheory, hull: HullParams, foils: Mapping[str, FoilParams]
     sea = SeaState(amplitudes_m=[1.0], omegas_rad_s=[omega_rad_s], phases_rad=[0.0],
                    heading=heading)
     rate = k * U - sea.sign * omega_rad_s
-    we = max(abs(rate), strip.omega_grid[0])
-    rate = math.copysign(we, rate)
+    we = abs(rate)
+    if we < strip.omega_grid[0]:
+        # the hull rides the wave: the coefficients and the harmonic solution mean nothing here
+        raise TwinConfigError(
+            f'speed {U!r} m/s in {heading} waves of {omega_rad_s / (2 * math.pi):.3f} Hz gives '
+            f'an encounter frequency of {we:.3f} rad/s, below the hull coefficient table '
+            f'({strip.omega_grid[0]:.3f} rad/s and up)')
     s = 1j * rate                                         # d/dt following the hull
     rad = strip.radiation(we, U)
     p3, p5, _ = Excitation(strip, sea, froude_krylov_exponent=hull.froude_krylov_exponent
@@ -95,7 +101,8 @@ def _add_foil(A, F, f: FoilParams, j: int | None, c_z: float, *, s: complex, U: 
     ar = f.aspect_ratio
     cl = 0.0
     if U > 1e-6:
-        c_abs = math.hypot(*_theodorsen_table()(we * f.chord_m / (2.0 * U)))   # eq. 3.43-3.44
+        c_abs = 1.0 if f.lift_deficiency == 'steady' else math.hypot(
+            *_theodorsen_table()(we * f.chord_m / (2.0 * U)))                 # eq. 3.43-3.44
         cl = c_abs * math.pi * rho * f.chord_m * f.span_m * U * (
             ar / (ar + 2.0) if f.finite_span else 1.0)                        # eq. 3.45
     half_rho_cs = 0.5 * rho * f.chord_m * f.span_m
@@ -103,7 +110,7 @@ def _add_foil(A, F, f: FoilParams, j: int | None, c_z: float, *, s: complex, U: 
     decay = math.exp(-k * d) * np.exp(1j * k * x)
     uw = sign * omega * decay                                       # orbital phasors
     ww = -sign * 1j * omega * decay
-    dww = -1j * sign * omega * ww                                   # local dw/dt
+    dww = s * ww                                  # dw/dt as the foil under way sees it
     eta5 = e[1]
     z_p = e[0] - x * e[1]
     he = e[j] if j is not None else zero

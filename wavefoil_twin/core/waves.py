@@ -188,13 +188,17 @@ class SeaState:
                 self.component_phase(0, x_m, t_s))
         return self.ramp(t_s) * float(np.dot(self.amplitudes_m, np.sin(self.phases(x_m, t_s))))
 
-    def orbital(self, x_m: float, z_m: float, t_s: float) -> tuple[float, float, float, float]:
-        """Fluid velocity and local acceleration at (x, z): (u, w, du/dt, dw/dt) in m/s, m/s^2.
+    def orbital(self, x_m: float, z_m: float, t_s: float,
+                speed_m_s: float = 0.0) -> tuple[float, float, float, float]:
+        """Fluid velocity at (x, z) and its rate of change seen from a point moving forward at
+        ``speed_m_s``: (u, w, du/dt, dw/dt) in m/s, m/s^2 (the local acceleration at speed 0).
 
         Deep-water Airy kinematics (eq. 3.28-3.30) from the potential of each component:
-        u = s a omega e^{kz} sin(psi), w = -s a omega e^{kz} cos(psi). The exponent uses the
-        instantaneous depth (z <= 0; a point above the still waterline is taken at z = 0, the
-        limit of linear theory).
+        u = s a omega e^{kz} sin(psi), w = -s a omega e^{kz} cos(psi), psi = k x - s omega t; the
+        moving point sees psi change at k U - s omega (the encounter rate), which is the v_f'
+        a foil under way feels in its added-mass force (eq. 3.37: h_r'' = h'' - v_f'). The
+        exponent uses the instantaneous depth (z <= 0; a point above the still waterline is taken
+        at z = 0, the limit of linear theory).
         """
         r = self.ramp(t_s)
         if self.is_regular:
@@ -204,15 +208,17 @@ class SeaState:
             psi = k * x_m - self.sign * om * t_s + float(self.phases_rad[0])
             d = r * a * om * math.exp(k * min(z_m, 0.0))
             sp, cp = math.sin(psi), math.cos(psi)
-            return self.sign * d * sp, -self.sign * d * cp, -d * om * cp, -d * om * sp
+            sr = self.sign * d * (k * speed_m_s - self.sign * om)
+            return self.sign * d * sp, -self.sign * d * cp, sr * cp, sr * sp
         psi = self.phases(x_m, t_s)
         decay = self.amplitudes_m * self.omegas_rad_s * np.exp(self.wavenumbers_rad_m
                                                                 * min(z_m, 0.0))
         s, c = np.sin(psi), np.cos(psi)
         u = self.sign * float(np.dot(decay, s))
         w = -self.sign * float(np.dot(decay, c))
-        du = -float(np.dot(decay * self.omegas_rad_s, c))
-        dw = -float(np.dot(decay * self.omegas_rad_s, s))
+        rate = self.sign * self.phase_rates(speed_m_s)
+        du = float(np.dot(decay * rate, c))
+        dw = float(np.dot(decay * rate, s))
         return r * u, r * w, r * du, r * dw
 
 
@@ -284,7 +290,7 @@ class WaveStepper:
             'wave.ramp': sea.ramp(t_s),
         }
         for f in self.foil_ids:
-            out.update(zip(self._orbital_keys[f], sea.orbital(*foil_xz[f], t_s)))
+            out.update(zip(self._orbital_keys[f], sea.orbital(*foil_xz[f], t_s, u)))
         if self._fade is not None:
             old, t0, duration = self._fade
             w = crossfade_weight(t_s, t0, duration)
@@ -296,7 +302,7 @@ class WaveStepper:
             out['wave.ramp'] = w * out['wave.ramp'] + (1.0 - w) * old.ramp(t_s)
             for f in self.foil_ids:
                 keys = self._orbital_keys[f]
-                for key, v_old in zip(keys, old.orbital(*foil_xz[f], t_s)):
+                for key, v_old in zip(keys, old.orbital(*foil_xz[f], t_s, u)):
                     out[key] = w * out[key] + (1.0 - w) * v_old
         return out
 
