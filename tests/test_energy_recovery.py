@@ -185,10 +185,10 @@ def speed_hold(target: float) -> dict:
     return {**summary, 'command_mean': float(command.mean()), 'command_std': float(command.std())}
 
 
-@pytest.mark.parametrize('target', [0.315, 0.33])
+@pytest.mark.parametrize('target', [0.325, 0.335, 0.345])
 def test_speed_hold_settles_on_the_setpoint_and_recovers_power(target):
-    """Setpoints between the speeds at the generator's minimum and maximum damping (0.308 and
-    0.338 m/s here, against 0.476 m/s with the foils locked) are held within 1 % (the issue asks
+    """Setpoints between the speeds at the generator's minimum and maximum damping (0.316 and
+    0.353 m/s here, against 0.492 m/s with the foils locked) are held within 1 % (the issue asks
     for 10 %, which any damping in the range would meet), with a steady damping command."""
     free = run('foil.spring_constant_nm_per_rad=20')['mean_speed_m_s']
     assert target < free
@@ -199,7 +199,8 @@ def test_speed_hold_settles_on_the_setpoint_and_recovers_power(target):
 
 
 def test_speed_hold_trades_power_for_speed():
-    slow, fast = speed_hold(0.315), speed_hold(0.33)
+    """In the upper part of the damping range (Fig. 5.13) a faster setpoint costs power."""
+    slow, fast = speed_hold(0.335), speed_hold(0.345)
     assert fast['command_mean'] > slow['command_mean'] + 50.0
     assert total_power(fast) < total_power(slow)
 
