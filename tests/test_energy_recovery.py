@@ -69,7 +69,7 @@ def test_large_wave_power_with_friction_is_of_the_thesis_order():
 @pytest.mark.xfail(strict=True, reason='measured 7.3 W without friction against 5.4 W with it '
                    '(x1.36): the PTO force pushes the hull back, which the eq. 3.59 oscillator '
                    'with a prescribed hull motion leaves out; the linear two-body model bounds '
-                   'the factor at 1.55 for any generator damping, 2.04 for any k_z (see the '
+                   'the factor at 1.30 for any generator damping, 2.10 for any k_z (see the '
                    'docstring)')
 def test_removing_friction_multiplies_the_power():
     """Section 5.1: up to about 20 W without friction.
@@ -85,8 +85,8 @@ def test_removing_friction_multiplies_the_power():
     The foil model alone reproduces that limit (test_foil.py::
     test_friction_factor_of_the_bare_oscillator). In this case, without friction the hull heaves
     less (0.078 -> 0.065 m) and the relative heave grows only 14 % (fwd) and 22 % (aft). The
-    linear two-body model bounds the factor at 1.55 over the generator's whole range, and at
-    2.04 for any k_z (test_the_hull_reaction_bounds_the_friction_factor).
+    linear two-body model bounds the factor at 1.30 over the generator's whole range, and at
+    2.10 for any k_z (test_the_hull_reaction_bounds_the_friction_factor).
     """
     with_friction = total_power(restrained(0.8, 0.3))
     without = total_power(restrained(0.8, 0.3, 'pto.friction_damping_n_s_m=0'))
@@ -96,15 +96,16 @@ def test_removing_friction_multiplies_the_power():
 def test_the_hull_reaction_bounds_the_friction_factor():
     """Why no spring or generator setting reaches the thesis' factor on this vessel.
 
-    The linear two-body model (core/rao.py, the engine's small-wave limit for foils held rigid
-    in pitch; tests/test_rao.py) at 0.8 Hz: over the generator's whole range, removing the
-    100 N s/m friction multiplies the generator's power by 1.37-1.55 with the default k_z, and
-    by 2.04 at most for any k_z from 50 to 5000 N/m, where the eq. 3.59 oscillator with the
-    hull held still gives ((c_g + c_f) / c_g)^2 = 13.5 at the weakest setting (test_foil.py).
+    The linear two-body model (core/rao.py, the engine's small-wave limit; tests/test_rao.py)
+    of the restrained case, 0.8 Hz with the 40 N m/rad pitch springs: over the generator's
+    whole range, removing the 100 N s/m friction multiplies the generator's power by 1.25-1.30
+    with the default k_z, and by 2.10 at most for any k_z from 50 to 5000 N/m, where the eq.
+    3.59 oscillator with the hull held still gives ((c_g + c_f) / c_g)^2 = 13.5 at the weakest
+    setting (test_foil.py).
     """
     from wavefoil_twin.core.pto import PtoStepper, damping_range_n_s_m
     from wavefoil_twin.core.rao import recovery_response
-    base = ['hull.surge=locked', 'control.mode=recovery', 'foil.spring_constant_nm_per_rad=1000']
+    base = ['hull.surge=locked', 'control.mode=recovery', 'foil.spring_constant_nm_per_rad=40']
     v = build_vessel(load_config('fleur', base))
     pto = next(s.params for s in v.steppers if isinstance(s, PtoStepper))
     generators = np.geomspace(*damping_range_n_s_m(pto), 9)
@@ -120,11 +121,11 @@ def test_the_hull_reaction_bounds_the_friction_factor():
         return [generator_power(c, 0.0) / generator_power(c, 100.0) for c in generators]
     default = factors(v.foils['fwd'].heave_spring_n_per_m)
     print('friction factor over the generator range:', np.round(default, 3))
-    assert 1.3 < min(default) and max(default) < 1.6
+    assert 1.2 < min(default) and max(default) < 1.35
     springs = np.geomspace(50.0, 5000.0, 9)
     worst = max(max(factors(k)) for k in springs)
     print('largest over k_z 50-5000 N/m:', round(worst, 3))
-    assert worst < 2.1
+    assert worst < 2.2
 
 
 def test_energy_ledger_closes_over_a_run():

@@ -137,7 +137,7 @@ def test_rao_recovery_realises_the_pto_as_the_engine_does(capsys, mode, command,
     out = json.loads(captured.out)
     assert out['generator_damping_n_s_m']['fwd'] == pytest.approx(generator, abs=0.01)
     assert out['damping_command_clipped'] is clipped
-    assert 'soft enough to pitch in the time domain' in captured.err
+    assert out['rao'][0]['foil_pitch_rao']['fwd'] > 0.0      # FLEUR's 10 N m/rad: sprung
 
 
 @pytest.mark.parametrize('args, match', [

@@ -1,10 +1,11 @@
 """The frequency-domain model (core/rao.py) is the small-wave limit of the time-domain engine.
 
-Foils fixed (propulsion) and free to heave (recovery), at zero speed (the tank's restrained case)
-and towed. At 0.1 mm waves the foils' quadratic terms (lift at zero speed, the drag's change with
-the flow angle) are 0.1 % of the response. The engine's remaining time-step error is first order
-(the foils hold the hull's acceleration over a step; 0.3-1.5 % at dt = 0.01 s here), so two step
-sizes are Richardson-extrapolated to dt -> 0 before the comparison.
+Foils fixed (propulsion) and free to heave (recovery), held rigid in pitch and on soft springs,
+at zero speed (the tank's restrained case) and towed, in head and following seas. At 0.1 mm
+waves the foils' quadratic terms (lift at zero speed, the drag's change with the flow angle) are
+0.1 % of the response. The engine's remaining time-step error is first order (the foils hold the
+hull's acceleration over a step; 0.3-1.5 % at dt = 0.01 s here), so two step sizes are
+Richardson-extrapolated to dt -> 0 before the comparison.
 """
 import math
 
@@ -18,7 +19,7 @@ from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.model import build_vessel
 
 ZETA_M = 1e-4
-RIGID = 'foil.spring_constant_nm_per_rad=1000'      # pitch held rigid, as the linear model is
+RIGID = 'foil.spring_constant_nm_per_rad=1000'      # held rigid in pitch; cases override it
 
 
 def vessel(f_hz, mode, speed, heading, *extra):
@@ -63,7 +64,10 @@ def converges(limit, expected):
 @pytest.mark.parametrize('f_hz, speed, heading, extra', [
     (0.8, 0.0, 'head', ()), (1.0, 0.0, 'head', ()), (0.65, 0.4, 'head', ()),
     (0.8, 0.6, 'head', ()), (0.65, 0.4, 'following', ()),
-    (0.65, 0.4, 'head', ('foil.lift_deficiency=steady',))])
+    (0.65, 0.4, 'head', ('foil.lift_deficiency=steady',)),
+    (0.65, 0.4, 'head', ('foil.spring_constant_nm_per_rad=10',)),
+    (0.65, 0.4, 'following', ('foil.spring_constant_nm_per_rad=10',)),
+    (0.8, 0.0, 'head', ('foil.spring_constant_nm_per_rad=40',))])
 def test_engine_converges_to_the_fixed_foil_rao(f_hz, speed, heading, extra):
     limit, _ = extrapolated(f_hz, 'propulsion', speed, heading, *extra)
     v = vessel(f_hz, 'propulsion', speed, heading, *extra)
@@ -75,9 +79,11 @@ def test_engine_converges_to_the_fixed_foil_rao(f_hz, speed, heading, extra):
 
 @pytest.mark.parametrize('f_hz, speed, heading, friction', [
     (0.6, 0.0, 'head', 100.0), (0.8, 0.0, 'head', 100.0), (0.8, 0.0, 'head', 0.0),
-    (0.65, 0.4, 'head', 100.0), (0.8, 0.6, 'head', 100.0), (0.65, 0.4, 'following', 100.0)])
+    (0.65, 0.4, 'head', 100.0), (0.8, 0.6, 'head', 100.0), (0.65, 0.4, 'following', 100.0),
+    (0.65, 0.4, 'head', 'k40'), (0.8, 0.0, 'head', 'k40')])
 def test_engine_converges_to_the_free_foil_response(f_hz, speed, heading, friction):
-    extra = (f'pto.friction_damping_n_s_m={friction}',)
+    extra = (f'pto.friction_damping_n_s_m={friction}',) if friction != 'k40' else (
+        'foil.spring_constant_nm_per_rad=40',)                # the tank's springs, sprung
     limit, damping = extrapolated(f_hz, 'recovery', speed, heading, *extra)
     v = vessel(f_hz, 'recovery', speed, heading, *extra)
     fd = recovery_response(v.strip, v.hull, v.foils, frequency_hz=f_hz, heading=heading,

@@ -85,18 +85,18 @@ def cmd_rao(args) -> int:
         return _rao_recovery(args, cfg, vessel, ratios)
     rows = response(vessel.strip, vessel.hull, vessel.foils, speed_m_s=args.speed,
                     heading=args.heading, lambda_over_l=ratios, with_foils=not args.no_foils)
-    note = None if args.no_foils else _pitch_held_note(vessel)
-    if note:
-        print(note, file=sys.stderr)
     if args.json:
         print(json.dumps({'speed_m_s': args.speed, 'heading': args.heading,
                           'foils': 'removed' if args.no_foils else 'fixed', 'rao': rows},
                          indent=2))
     else:
-        print(f"{'lambda/L':>9} {'omega_e':>8} {'heave':>7} {'pitch/k':>8}")
+        ids = list(vessel.foils) if not args.no_foils else []
+        print(f"{'lambda/L':>9} {'omega_e':>8} {'heave':>7} {'pitch/k':>8}"
+              + ''.join(f" {'th ' + f + '/k':>9}" for f in ids))
         for r in rows:
             print(f"{r['lambda_over_l']:9.3f} {r['encounter_frequency_rad_s']:8.3f} "
-                  f"{r['heave_rao']:7.3f} {r['pitch_rao']:8.3f}")
+                  f"{r['heave_rao']:7.3f} {r['pitch_rao']:8.3f}"
+                  + ''.join(f" {r['foil_pitch_rao'][f]:9.3f}" for f in ids))
     return 0
 
 
@@ -110,18 +110,6 @@ def _check_wavelengths(strip, ratios) -> None:
         if not (math.isfinite(r) and r_lo <= r <= r_hi):
             raise TwinConfigError(f'--lambda-over-l values must be in [{r_lo:.3g}, {r_hi:.3g}] '
                                   f'(the hull coefficient table), got {r!r}')
-
-
-def _pitch_held_note(vessel) -> str | None:
-    """The frequency domain holds each foil at the hull's pitch; say so when the config's
-    spring would let it pitch in the time domain."""
-    from wavefoil_twin.core.foil import FoilStepper
-    soft = [f for f, p in vessel.foils.items() if not FoilStepper(f, p).pitch_rigid]
-    if not soft:
-        return None
-    return ('note: the frequency domain holds the foils at the hull\'s pitch; the springs of '
-            f'{", ".join(soft)} are soft enough to pitch in the time domain '
-            '(sqrt(k_theta/J) < 12 rad/s), so simulate will differ')
 
 
 def _rao_recovery(args, cfg, vessel, ratios) -> int:
@@ -164,17 +152,13 @@ def _rao_recovery(args, cfg, vessel, ratios) -> int:
             f: r['absorbed_power_w_per_m2'][f] * c_gen / c_tot * share
             for f, (c_tot, c_gen, share) in setting.items()}
         rows.append(r)
-    note = _pitch_held_note(vessel)
-    if note:
-        print(note, file=sys.stderr)
     if args.json:
         print(json.dumps({'speed_m_s': args.speed, 'heading': args.heading, 'foils': 'free',
-                          'foil_pitch': 'held at the hull pitch',
                           'damping_n_s_m': {f: c[0] for f, c in setting.items()},
                           'generator_damping_n_s_m': {f: c[1] for f, c in setting.items()},
                           'damping_command_clipped': clipped, 'rao': rows}, indent=2))
         return 0
-    print("foils held at the hull's pitch, free in heave; damping (friction + generator) "
+    print('foils free in heave; damping (friction + generator) '
           + ', '.join(f'{f} {c[0]:.1f} N s/m' for f, c in setting.items()))
     if clipped:
         print(f'generator damping commanded {command:g} N s/m, realised '

@@ -3,9 +3,10 @@
 At forward speed U in regular waves of wavenumber k the motions are harmonic in the encounter
 phase psi = k x_B - s omega t, so with psi' = k U - s omega (signed) and d/dt -> i psi' the
 equations of motion become a complex linear system A X = F for the phasors X. The hull has
-heave and pitch (strip theory); each foil is held at the hull's pitch (a stiff pitch spring in
-the time domain) and is either fixed in heave (propulsion) or free to heave against its spring
-k_z and damping c_z (recovery, eq. 3.59), which adds its relative heave h_e to X.
+heave and pitch (strip theory); each foil pitches on its torsion spring (eq. 3.47; its pitch
+theta joins X) unless the spring is stiff enough that the time-domain foil holds it rigid, and
+is either fixed in heave (propulsion) or free to heave against its spring k_z and damping c_z
+(recovery, eq. 3.59), which adds its relative heave h_e to X.
 
 The foil terms are the first-order part of the time-domain foil model (core/foil.py), term by
 term, so this is the small-wave limit of the engine (tests/test_rao.py checks it):
@@ -17,8 +18,8 @@ term, so this is the small-wave limit of the engine (tests/test_rao.py checks it
   zero speed;
 - the profile drag D0 = rho/2 C_D(0) U^2 c s of the mean flow: its vertical part follows the
   flow angle and its horizontal part the surge speed of the flow past the foil;
-- the foil's static moment about its pivot j12 = m_f x_cg - m_a b a and pitch inertia J, which
-  the hull feels because it holds the foil's pitch.
+- the foil's static moment about its pivot j12 = m_f x_cg - m_a b a and pitch inertia J: a
+  sprung foil passes the spring's moment to the hull, a rigid one what holding it takes.
 """
 from __future__ import annotations
 
@@ -28,7 +29,7 @@ from typing import Iterable, Mapping
 
 import numpy as np
 
-from wavefoil_twin.core.foil import FoilParams
+from wavefoil_twin.core.foil import RIGID_PITCH_OMEGA_RAD_S, FoilParams
 from wavefoil_twin.core.foil_data import drag_coefficient
 from wavefoil_twin.core.hull import HullParams
 from wavefoil_twin.core.strip_theory import Excitation, StripTheory
@@ -69,7 +70,9 @@ def _solve(strip: StripTheory, hull: HullParams, foils: Mapping[str, FoilParams]
                            ).phasors(U)
     c33, c35, c55 = strip.stations.restoring_coefficients(rho, g)
     index = {fid: 2 + j for j, fid in enumerate(free)}
-    n = 2 + len(index)
+    pitching = [fid for fid, f in foils.items() if not pitch_rigid(f)]
+    pitch_index = {fid: 2 + len(index) + j for j, fid in enumerate(pitching)}
+    n = 2 + len(index) + len(pitch_index)
     A = np.zeros((n, n), complex)
     A[:2, :2] = (s * s * np.array([[hull.mass_kg + rad.a33, rad.a35],
                                    [rad.a53, hull.pitch_inertia_kg_m2 + rad.a55]])
@@ -78,14 +81,26 @@ def _solve(strip: StripTheory, hull: HullParams, foils: Mapping[str, FoilParams]
     F = np.zeros(n, complex)
     F[:2] = p3[0], p5[0]
     for fid, f in foils.items():
-        _add_foil(A, F, f, index.get(fid), free.get(fid, 0.0), s=s, U=U, k=k,
-                  omega=omega_rad_s, sign=sea.sign, rho=rho, we=we)
-    return np.linalg.solve(A, F), rate, k
+        _add_foil(A, F, f, index.get(fid), pitch_index.get(fid), free.get(fid, 0.0), s=s, U=U,
+                  k=k, omega=omega_rad_s, sign=sea.sign, rho=rho, we=we)
+    return np.linalg.solve(A, F), rate, k, index, pitch_index
 
 
-def _add_foil(A, F, f: FoilParams, j: int | None, c_z: float, *, s: complex, U: float,
-              k: float, omega: float, sign: float, rho: float, we: float) -> None:
-    """Add one pitch-locked foil's linear terms to A X = F (see the module docstring).
+def _pitch_inertia(f: FoilParams) -> float:
+    """J about the pivot with the flat plate's added inertia (eq. 3.38), kg m^2."""
+    b, a = 0.5 * f.chord_m, f.pivot_position
+    return f.pitch_inertia_kg_m2 + f.added_mass_kg * b * b * (0.125 + a * a)
+
+
+def pitch_rigid(f: FoilParams) -> bool:
+    """Whether the time-domain foil holds this spring rigid (core/foil.py, same criterion)."""
+    return math.sqrt(f.spring_constant_nm_per_rad / _pitch_inertia(f)) > RIGID_PITCH_OMEGA_RAD_S
+
+
+def _add_foil(A, F, f: FoilParams, j: int | None, jt: int | None, c_z: float, *, s: complex,
+              U: float, k: float, omega: float, sign: float, rho: float, we: float) -> None:
+    """Add one foil's linear terms to A X = F (see the module docstring); ``j`` indexes its
+    relative heave (None: locked), ``jt`` its pitch on the spring (None: held rigid).
 
     Each quantity is a pair (row over X, constant) with quantity = row . X + constant; the
     equation rows are written as residuals (lhs - rhs) and moved into A and F at the end.
@@ -95,7 +110,7 @@ def _add_foil(A, F, f: FoilParams, j: int | None, c_z: float, *, s: complex, U: 
     zero = np.zeros(n, complex)
     b, a, ma, m, x, d = (0.5 * f.chord_m, f.pivot_position, f.added_mass_kg, f.mass_kg,
                          f.x_m, f.depth_m)
-    J = f.pitch_inertia_kg_m2 + ma * b * b * (0.125 + a * a)
+    J = _pitch_inertia(f)
     j12 = m * f.cg_from_pivot_m - ma * b * a
     qarm, w34_arm = -b * (a + 0.5), b * (0.5 - a)
     ar = f.aspect_ratio
@@ -114,22 +129,32 @@ def _add_foil(A, F, f: FoilParams, j: int | None, c_z: float, *, s: complex, U: 
     eta5 = e[1]
     z_p = e[0] - x * e[1]
     he = e[j] if j is not None else zero
+    theta = e[jt] if jt is not None else zero
+    beta = eta5 + theta                                            # the foil's absolute pitch
     rel = (-s * (z_p + he), ww)                                     # v_f = w - z_a' (eq. 3.32)
     # 3/4-chord downwash (eq. 3.45); the drag's vertical part turns with the quarter-chord
     # flow angle (eq. 3.32, 3.35); added mass with the speed term of eq. 3.37
-    lift = (cl * (rel[0] - U * eta5 - w34_arm * s * eta5), cl * rel[1])
-    fz = (lift[0] + d0_over_u * (rel[0] - qarm * s * eta5), lift[1] + d0_over_u * rel[1])
-    hyd = (fz[0] - ma * U * s * eta5, fz[1] + ma * dww)
+    lift = (cl * (rel[0] - U * beta - w34_arm * s * beta), cl * rel[1])
+    fz = (lift[0] + d0_over_u * (rel[0] - qarm * s * beta), lift[1] + d0_over_u * rel[1])
+    hyd = (fz[0] - ma * U * s * beta, fz[1] + ma * dww)
     # force of the strut on the hull: what the foil's hydrodynamics leave after its inertia
-    strut = (hyd[0] - (m + ma) * s * s * (z_p + he) - j12 * s * s * eta5, hyd[1])
+    strut = (hyd[0] - (m + ma) * s * s * (z_p + he) - j12 * s * s * beta, hyd[1])
     # surge drag: D0 (1 + 2 u'/U) with u' the change of the flow past the foil, -d eta5' - u_w
     dfx = (-2.0 * d0_over_u * (-d * s * eta5), -2.0 * d0_over_u * (-uw))
-    # the pitch equation's known part (eq. 3.38, 3.46-3.47), which the locked pitch must hold
-    r1 = (-J * s * s * eta5 - ma * (-b * a * s * s * z_p + U * b * (0.5 - a) * s * eta5)
-          + qarm * (fz[0] - d0_over_u * U * eta5) - m * f.cg_from_pivot_m * s * s * z_p,
+    # the pitch equation's known part (eq. 3.38, 3.46-3.47): a rigid foil's mount holds it, a
+    # sprung foil pitches with it, J theta'' + j12 h_e'' = r1 - (k_theta + c_theta s) theta
+    r1 = (-J * s * s * eta5 - ma * (-b * a * s * s * z_p + U * b * (0.5 - a) * s * beta)
+          + qarm * (fz[0] - d0_over_u * U * beta) - m * f.cg_from_pivot_m * s * s * z_p,
           -ma * b * a * dww + qarm * fz[1])
-    moment = (x * d0_over_u * U * eta5 - d * dfx[0] - x * strut[0] + r1[0] - j12 * s * s * he,
-              -d * dfx[1] - x * strut[1] + r1[1])
+    spring = f.spring_constant_nm_per_rad + f.pitch_damping_nm_s_per_rad * s
+    if jt is None:
+        held = (r1[0] - j12 * s * s * he, r1[1])
+    else:
+        A[jt] += (J * s * s + spring) * theta + j12 * s * s * he - r1[0]
+        F[jt] += r1[1]
+        held = (spring * theta, 0.0)                 # what the spring passes to the hull
+    moment = (x * d0_over_u * U * eta5 - d * dfx[0] - x * strut[0] + held[0],
+              -d * dfx[1] - x * strut[1] + held[1])
     # hull heave and pitch rows: lhs(X) = wave + foil terms
     A[0] -= strut[0]
     F[0] += strut[1]
@@ -146,7 +171,8 @@ def response(strip: StripTheory, hull: HullParams, foils: Mapping[str, FoilParam
              speed_m_s: float, heading: str, lambda_over_l: Iterable[float],
              with_foils: bool = True) -> list[dict]:
     """Heave RAO eta3/zeta0 and pitch RAO eta5/(k zeta0) at each wavelength ratio lambda/L,
-    with the foils fixed to the hull (heave and pitch locked) or removed."""
+    with the foils fixed in heave (pitching on their springs) or removed; ``foil_pitch_rao`` is
+    each foil's |theta| / (k zeta0)."""
     L = strip.stations.length_m
     rows = []
     for ratio in lambda_over_l:
@@ -155,13 +181,16 @@ def response(strip: StripTheory, hull: HullParams, foils: Mapping[str, FoilParam
         k = 2.0 * math.pi / (ratio * L)
         omega = math.sqrt(strip.g * k)
         strip.check_frequency(omega, 'lambda_over_l')
-        X, rate, _ = _solve(strip, hull, foils if with_foils else {}, omega_rad_s=omega,
-                            speed_m_s=speed_m_s, heading=heading, free={})
+        X, rate, _, _, pitch_index = _solve(strip, hull, foils if with_foils else {},
+                                            omega_rad_s=omega, speed_m_s=speed_m_s,
+                                            heading=heading, free={})
         rows.append({'lambda_over_l': float(ratio), 'omega_rad_s': omega,
                      'encounter_frequency_rad_s': abs(rate),
                      'heave_rao': float(abs(X[0])), 'pitch_rao': float(abs(X[1]) / k),
                      'heave_phase_deg': math.degrees(np.angle(X[0])),
-                     'pitch_phase_deg': math.degrees(np.angle(X[1]))})
+                     'pitch_phase_deg': math.degrees(np.angle(X[1])),
+                     'foil_pitch_rao': _foil_pitch(X, pitch_index, foils if with_foils else {},
+                                                   k)})
     return rows
 
 
@@ -206,12 +235,21 @@ def recovery_response(strip: StripTheory, hull: HullParams, foils: Mapping[str, 
         raise TwinConfigError(f'speed_m_s must be >= 0, got {speed_m_s!r}')
     omega = 2.0 * math.pi * frequency_hz
     strip.check_frequency(omega, 'frequency_hz')
-    X, rate, k = _solve(strip, hull, foils, omega_rad_s=omega, speed_m_s=speed_m_s,
-                        heading=heading, free=damping_n_s_m)
+    X, rate, k, index, pitch_index = _solve(strip, hull, foils, omega_rad_s=omega,
+                                            speed_m_s=speed_m_s, heading=heading,
+                                            free=damping_n_s_m)
     out = {'frequency_hz': frequency_hz, 'encounter_frequency_rad_s': abs(rate),
            'heave_rao': float(abs(X[0])), 'pitch_rao': float(abs(X[1]) / k),
+           'foil_pitch_rao': _foil_pitch(X, pitch_index, foils, k),
            'relative_heave_rao': {}, 'absorbed_power_w_per_m2': {}}
-    for j, (fid, c) in enumerate(damping_n_s_m.items(), start=2):
-        out['relative_heave_rao'][fid] = float(abs(X[j]))
-        out['absorbed_power_w_per_m2'][fid] = float(0.5 * c * rate * rate * abs(X[j]) ** 2)
+    for fid, c in damping_n_s_m.items():
+        he = abs(X[index[fid]])
+        out['relative_heave_rao'][fid] = float(he)
+        out['absorbed_power_w_per_m2'][fid] = float(0.5 * c * rate * rate * he ** 2)
     return out
+
+
+def _foil_pitch(X, pitch_index: Mapping[str, int], foils, k: float) -> dict[str, float]:
+    """|theta| / (k zeta0) of each foil on its spring (0 for a foil held rigid)."""
+    return {fid: float(abs(X[pitch_index[fid]]) / k) if fid in pitch_index else 0.0
+            for fid in foils}
