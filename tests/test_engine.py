@@ -45,8 +45,8 @@ def test_non_finite_state_stops_with_subsystem_and_time():
 
 @pytest.mark.parametrize('spring', [10, 20, 40])
 def test_time_step_convergence_thesis_3_3_3(spring):
-    """dt = 0.01 s is within 5 % of dt = 0.001 s on mean speed (thesis 3.3.3); measured +0.66 %
-    (k = 10), +1.30 % (k = 20) and +1.03 % (k = 40), so 2 % is asserted. Holding the foil forces
+    """dt = 0.01 s is within 5 % of dt = 0.001 s on mean speed (thesis 3.3.3); measured +0.19 %
+    (k = 10), +1.47 % (k = 20) and +0.95 % (k = 40), so 2 % is asserted. Holding the foil forces
     constant over the step instead of extrapolating them (core/hull.py) gave +2.75, +4.03 and
     +5.75 %."""
     common = ['simulation.duration_s=40.0', 'simulation.settle_s=20.0',
