@@ -186,11 +186,12 @@ def speed_hold(target: float) -> dict:
     return {**summary, 'command_mean': float(command.mean()), 'command_std': float(command.std())}
 
 
-@pytest.mark.parametrize('target', [0.325, 0.335, 0.345])
+@pytest.mark.parametrize('target', [0.325, 0.335])
 def test_speed_hold_settles_on_the_setpoint_and_recovers_power(target):
     """Setpoints between the speeds at the generator's minimum and maximum damping (0.316 and
-    0.353 m/s here, against 0.492 m/s with the foils locked) are held within 1 % (the issue asks
-    for 10 %, which any damping in the range would meet), with a steady damping command."""
+    0.353 m/s here at dt = 0.01 s, 0.309 and 0.345 at dt = 0.001 s; 0.492 m/s with the foils
+    locked) are held within 1 % (the issue asks for 10 %, which any damping in the range would
+    meet), with a steady damping command."""
     free = run('foil.spring_constant_nm_per_rad=20')['mean_speed_m_s']
     assert target < free
     s = speed_hold(target)
@@ -201,9 +202,31 @@ def test_speed_hold_settles_on_the_setpoint_and_recovers_power(target):
 
 def test_speed_hold_trades_power_for_speed():
     """In the upper part of the damping range (Fig. 5.13) a faster setpoint costs power."""
-    slow, fast = speed_hold(0.335), speed_hold(0.345)
+    slow, fast = speed_hold(0.325), speed_hold(0.34)
     assert fast['command_mean'] > slow['command_mean'] + 50.0
     assert total_power(fast) < total_power(slow)
+
+
+def test_repeating_a_setpoint_leaves_the_speed_hold_alone():
+    """An autopilot may re-send its setpoint every cycle: the damping must not jump. A wave-borne
+    speed of 0.33 +- 0.05 m/s; one controller hears 0.33 once, the other every 0.5 s, also at
+    the troughs of the speed."""
+    import math
+
+    from wavefoil_twin.core.control import ControlParams, ControlStepper
+    params = ControlParams(mode='hybrid', speed_setpoint_m_s=0.33, min_damping_n_s_m=37.3,
+                           max_damping_n_s_m=276.5)
+    once, repeated = ControlStepper(params), ControlStepper(params)
+    for n in range(6000):
+        t = n * 0.01
+        speed = {'hull.surge_speed_m_s': 0.33 + 0.05 * math.sin(2 * math.pi * 0.65 * t)}
+        if n % 50 == 0:
+            repeated.command(speed_setpoint_m_s=0.33)
+        a, b = once.step(t, 0.01, speed), repeated.step(t, 0.01, speed)
+    assert b['control.pto_damping_n_s_m'] == a['control.pto_damping_n_s_m']
+    # a new value does restart the integral
+    repeated.command(speed_setpoint_m_s=0.34)
+    assert repeated._integral == 0.0
 
 
 def test_unreachable_setpoint_rests_on_the_damping_limit():
@@ -226,6 +249,9 @@ def test_mode_switches_are_smooth_and_recorded():
     assert ts.complete
     fz = ts['foil.fwd.force_z_n']
     assert np.abs(fz).max() < 5 * np.abs(fz[1000:2000]).max()       # no force spike
+    # nor a kick in the hull: the foil-force extrapolation restarts when a foil locks or frees
+    # (measured largest step 0.34 rad/s^2; without the restart 2.1)
+    assert np.abs(np.diff(ts['hull.pitch_accel_rad_s2'])).max() < 1.0
     assert [m for _, m in vessel.control.mode_timeline] == ['propulsion', 'recovery',
                                                             'propulsion', 'hybrid']
     assert np.abs(ts['foil.fwd.relative_heave_m'][3000:4000]).max() > 0.005   # freed

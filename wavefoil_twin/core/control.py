@@ -113,9 +113,11 @@ class ControlStepper:
             self.damping_command = float(pto_damping_n_s_m)
             self.speed_setpoint = NO_COMMAND
         if speed_setpoint_m_s is not None:
+            # an autopilot may repeat its setpoint every cycle: only a new value restarts the
+            # integral (the filtered speed always runs on, see step)
+            if float(speed_setpoint_m_s) != self.speed_setpoint:
+                self._integral = 0.0
             self.speed_setpoint = float(speed_setpoint_m_s)
-            self._integral = 0.0
-            self._speed = None
 
     def _outputs(self) -> dict[str, float]:
         hybrid = self.mode == 'hybrid'
@@ -133,22 +135,24 @@ class ControlStepper:
         target_lock = 1.0 if self.mode == 'propulsion' else 0.0
         ramp = dt_s / p.transition_s
         self.lock = min(max(target_lock, self.lock - ramp), self.lock + ramp)
+        # the speed filter runs in every mode, so a speed hold starts from the mean speed
+        # (backward Euler: stable for any dt)
+        speed = inputs['hull.surge_speed_m_s']
+        if self._speed is None:
+            self._speed = speed
+        self._speed += (speed - self._speed) * dt_s / (p.speed_filter_s + dt_s)
         if self.mode == 'hybrid':
-            target = self._damping_target(inputs['hull.surge_speed_m_s'], dt_s)
+            target = self._damping_target(dt_s)
             rate = p.damping_rate_n_s_m_per_s * dt_s
             self.damping = min(max(target, self.damping - rate), self.damping + rate)
         return self._outputs()
 
-    def _damping_target(self, speed_m_s: float, dt_s: float) -> float:
+    def _damping_target(self, dt_s: float) -> float:
         p = self.p
         lo, hi = p.min_damping_n_s_m, p.max_damping_n_s_m
         if self.speed_setpoint == NO_COMMAND:
             return min(max(self.damping_command if self.damping_command != NO_COMMAND
                            else self.damping, lo), hi)
-        # backward-Euler first-order filter: stable for any dt
-        if self._speed is None:
-            self._speed = speed_m_s
-        self._speed += (speed_m_s - self._speed) * dt_s / (p.speed_filter_s + dt_s)
         error = self.speed_setpoint - self._speed
         proposal = self._integral + p.speed_ki_n_s_m3 * error * dt_s
         # conditional integration: stop winding up against a damping limit

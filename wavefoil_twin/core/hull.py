@@ -9,7 +9,9 @@ the foil sends k and c, and the hull solves that force with its own motion insid
 foil's side extrapolated from its heave rate and acceleration), so the stiff link is implicit
 for the hull (DESIGN "coupling stability"). Held constant, the foil forces cost about 10 % of
 pitch amplitude in recovery mode and 6 % of speed on a stiff spring at the thesis' dt = 0.01 s;
-recovery runs now hold together up to dt = 0.05 s (they blew up above 0.03 s). What is left is
+the extrapolation removes most of that, and the strut solve keeps the restrained recovery case
+stable up to dt = 0.05 s (it diverged from 0.05 s before; mode changes still need dt <= 0.02
+s, the lock's engaging spring-damper being stiffer). What is left is
 first order and comes from the foils holding the hull's acceleration over their step
 (extrapolating that as well went unstable at speed). The extrapolation restarts whenever a
 foil's heave locks or frees, because force_z then changes meaning. A locked foil's inertia (its
