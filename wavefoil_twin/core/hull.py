@@ -10,10 +10,10 @@ foil's side extrapolated from its heave rate and acceleration), so the stiff lin
 for the hull (DESIGN "coupling stability"). Held constant, the foil forces cost about 10 % of
 pitch amplitude in recovery mode and 6 % of speed on a stiff spring at the thesis' dt = 0.01 s;
 the extrapolation removes most of that, and the strut solve keeps the restrained recovery case
-stable up to dt = 0.05 s (it diverged from 0.05 s before; mode changes still need dt <= 0.02
-s, the lock's engaging spring-damper being stiffer). What is left is
-first order and comes from the foils holding the hull's acceleration over their step
-(extrapolating that as well went unstable at speed). The extrapolation restarts whenever a
+stable up to dt = 0.05 s (held, it diverged there). Mode changes still need dt <= 0.02 s: the
+lock's engaging spring-damper is stiffer. The error left is first order and comes from the
+foils holding the hull's acceleration over their step (extrapolating that as well went unstable
+at speed). The extrapolation restarts whenever a
 foil's heave locks or frees, because force_z then changes meaning. A locked foil's inertia (its
 mass plus its heave added mass) enters the mass matrix at the foil's lever arm instead of
 crossing the hull/foil boundary as a lagged force: the foils pass it as
@@ -109,6 +109,18 @@ class _Held:
     struts: tuple[tuple[float, ...], ...] = ()
 
 
+def _pivot_heave(x: float, d: float, h: float, hd: float, qd: float, sq: float,
+                 cq: float) -> tuple[float, float]:
+    """Height [m] and vertical rate [m/s] of a foil pivot at (x, -d) from the centre of rotation,
+    hull heave h and pitch q (bow down) given by sin/cos; as core/foil.py (eq. 3.27)."""
+    return h - x * sq - d * cq, hd + (d * sq - x * cq) * qd
+
+
+def _lever_x(x: float, d: float, sq: float, cq: float) -> float:
+    """Horizontal lever [m] of a vertical force at the pivot: moment = -lever_x F (bow down +)."""
+    return x * cq - d * sq
+
+
 class HullStepper:
     """Surge, heave and pitch of the hull; states x, U, eta3, eta3', eta5, eta5'."""
 
@@ -197,7 +209,8 @@ class HullStepper:
             strut = self._strut(f, force_z, inputs)
             struts.append(strut)
             # the strut's own moment is recomputed with the hull's motion inside the step
-            my += strut[4] * (f.x_m * math.cos(self.y[4]) - f.depth_m * math.sin(self.y[4]))
+            my += strut[4] * _lever_x(f.x_m, f.depth_m, math.sin(self.y[4]),
+                                      math.cos(self.y[4]))
         m11 = p.mass_kg + rad.a33 + m_tot
         m12 = rad.a35 - mx
         m21 = rad.a53 - mx
@@ -234,8 +247,7 @@ class HullStepper:
         hdd, qdd = self._accel
         x, d = f.x_m, f.depth_m
         sq, cq = math.sin(q), math.cos(q)
-        z_p = h - x * sq - d * cq
-        z_pd = hd + (-x * cq + d * sq) * qd
+        z_p, z_pd = _pivot_heave(x, d, h, hd, qd, sq, cq)
         z_pdd = hdd - x * (cq * qdd - sq * qd * qd) + d * (sq * qdd + cq * qd * qd)
         return (x, d, inputs[f'foil.{fid}.strut_stiffness_n_m'],
                 inputs[f'foil.{fid}.strut_damping_n_s_m'], force_z,
@@ -302,12 +314,11 @@ class HullStepper:
         if held.struts:
             sq, cq = math.sin(q), math.cos(q)
             for x_f, d_f, k, c, f0, v_a, a_a, z_p0, z_pd0 in held.struts:
-                z_p = h - x_f * sq - d_f * cq
-                z_pd = hd + (-x_f * cq + d_f * sq) * qd
+                z_p, z_pd = _pivot_heave(x_f, d_f, h, hd, qd, sq, cq)
                 force = (f0 + k * (v_a * tau + 0.5 * a_a * tau * tau - (z_p - z_p0))
                          + c * (a_a * tau - (z_pd - z_pd0)))
                 fz += force
-                my -= (x_f * cq - d_f * sq) * force
+                my -= _lever_x(x_f, d_f, sq, cq) * force
         r3 = f3 + fz - rad.b33 * hd - rad.b35 * qd - c33 * h - c35 * q
         r5 = f5 + my - rad.b53 * hd - rad.b55 * qd - c35 * h - c55 * q
         a, b, c, d = held.minv
