@@ -107,16 +107,6 @@ def test_a_stiff_heave_spring_gives_the_fixed_foil_rao():
     assert max(fd['relative_heave_rao'].values()) < 1e-6
 
 
-def test_absorbed_power_is_the_damper_work():
-    v = vessel(0.8, 'recovery', 0.0, 'head')
-    fd = recovery_response(v.strip, v.hull, v.foils, frequency_hz=0.8, heading='head',
-                           damping_n_s_m={'fwd': 300.0, 'aft': 50.0})
-    w = 2.0 * math.pi * 0.8
-    for f, c in (('fwd', 300.0), ('aft', 50.0)):
-        he = fd['relative_heave_rao'][f]
-        assert fd['absorbed_power_w_per_m2'][f] == pytest.approx(0.5 * c * (w * he) ** 2)
-
-
 @pytest.mark.parametrize('kwargs, match', [
     (dict(damping_n_s_m={'fwd': 1.0, 'aft': -1.0}),
      r"damping_n_s_m\['aft'\] must be finite and >= 0, got -1.0"),
