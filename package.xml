@@ -23,6 +23,7 @@
   <!-- rosdep keys from the rosdistro python pip rules -->
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-pymap3d</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

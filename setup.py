@@ -22,7 +22,7 @@ setup(
     ],
     package_data={package_name: ['data/*.csv', 'config/*.yaml']},
     install_requires=['setuptools', 'numpy', 'scipy', 'PyYAML', 'mcap', 'rosbags', 'matplotlib',
-                      'dask[distributed]', 'pyarrow'],
+                      'dask[distributed]', 'pyarrow', 'pymap3d'],
     zip_safe=True,
     maintainer='wavefoil_twin developers',
     maintainer_email='wavefoil-twin@example.com',

@@ -163,9 +163,30 @@ class ControlSignals:
     rudder_angle_rad: str           # the commanded angle; the hull reports the one applied
 
 
+@dataclass(frozen=True)
+class HelmSignals:
+    """Outputs of the helm ('helm'), core/helm.py: heading autopilot, guidance, station keeping.
+
+    ``leg_index`` is the index of the plan leg (mission leg) in force from the NEXT macro step:
+    the steppers that follow a mission switch to a leg when it changes, so a leg that ends on
+    arrival ends in every backend at the same step. ``speed_setpoint_m_s`` is NaN when the helm
+    asks no speed hold of the controller (station keeping by ``hold`` asks one).
+    """
+
+    rudder_angle_rad: str           # the rudder angle the helm asks, + turns to port
+    heading_setpoint_rad: str       # ENU yaw the heading loop steers to (NaN: none)
+    speed_setpoint_m_s: str         # speed hold asked of the controller (NaN: none)
+    cross_track_m: str              # signed distance from the leg's track line, + to port
+    distance_to_target_m: str       # to the active waypoint or station point (NaN: none)
+    leg_index: str                  # plan leg in force from the next step (0, 1, ...)
+    outside_command: str            # 1 while an outside command steers, else 0
+    fallbacks: str                  # times the watchdog returned to the plan (a count)
+
+
 HULL = _named(HullSignals, 'hull')
 WAVE = _named(WaveSignals, 'wave')
 CONTROL = _named(ControlSignals, 'control')
+HELM = _named(HelmSignals, 'helm')
 
 
 @functools.cache
