@@ -8,6 +8,7 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q "ros-jazzy-rclpy[fastrtps]" ros-jazzy-common-interfaces \
-  numpy scipy mcap rosbags matplotlib "dask[distributed]" pyarrow pymap3d pytest pytest-xdist mcap-ros2-support ruff
+  numpy scipy mcap rosbags matplotlib "dask[distributed]" pyarrow pymap3d \
+  pytest pytest-xdist mcap-ros2-support ruff
 # setuptools warns about editable installs on every set-up; nothing for a user to act on
 PYTHONWARNINGS=ignore .venv/bin/python -m pip install -q --no-deps -e .
