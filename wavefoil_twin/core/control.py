@@ -18,7 +18,12 @@ winding up there).
 
 The controller also carries the helm: the rudder angle commanded (``rudder_angle_rad``, the
 config's ``rudder.angle_deg`` or an autopilot's command), which the hull's rudder follows at its
-rate limit (core/maneuvering.py).
+rate limit (core/maneuvering.py). When a helm runs (core/helm.py, ``follow_helm``) the
+controller takes its outputs as inputs: a finite ``helm.rudder_angle_rad`` is the rudder
+command (NaN: the helm does not steer, the controller's own command stands), and a finite
+``helm.speed_setpoint_m_s`` (station keeping by ``hold``) is the speed to hold, in hybrid mode
+for as long as the helm asks it (the heave lock ramps as on any mode change); NaN returns to
+the controller's own mode and command.
 
 Mode changes are smooth: the heave lock ramps between 0 and 1 over ``transition_s`` and the
 damping command is rate limited, so no force jumps into the foils' integration.
@@ -28,7 +33,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from wavefoil_twin.core.signals import CONTROL, HULL
+from wavefoil_twin.core.signals import CONTROL, HELM, HULL
 from wavefoil_twin.errors import TwinConfigError, is_number
 
 MODES = ('propulsion', 'recovery', 'hybrid')
@@ -66,6 +71,7 @@ class ControlParams:
     speed_ki_n_s_m3: float = 1500.0              # damping per integrated error [N s/m per m]
     speed_filter_s: float = 5.0                  # low-pass time constant of the measured speed
     rudder_angle_rad: float = 0.0                # commanded rudder angle, + turns to port
+    follow_helm: bool = False                    # take the helm's rudder and speed (helm runs)
 
     def __post_init__(self) -> None:
         validate_command(mode=self.mode, pto_damping_n_s_m=self.pto_damping_n_s_m,
@@ -120,6 +126,10 @@ class ControlStepper:
         self.damping_command = params.pto_damping_n_s_m
         self.speed_setpoint = params.speed_setpoint_m_s
         self.rudder = params.rudder_angle_rad
+        self._helm_speed: float | None = None       # the helm's speed setpoint in force
+        if params.follow_helm:
+            self.input_signals = ControlStepper.input_signals + (HELM.rudder_angle_rad,
+                                                                  HELM.speed_setpoint_m_s)
         self.lock = 1.0 if params.mode == 'propulsion' else 0.0
         self.damping = self._initial_damping()
         self._integral = 0.0
@@ -153,10 +163,20 @@ class ControlStepper:
                 self._integral = 0.0
             self.speed_setpoint = float(speed_setpoint_m_s)
 
+    @property
+    def _mode(self) -> str:
+        """The mode in force: hybrid while the helm asks a speed, else the commanded one."""
+        return 'hybrid' if self._helm_speed is not None else self.mode
+
+    @property
+    def _setpoint(self) -> float | None:
+        return self._helm_speed if self._helm_speed is not None else self.speed_setpoint
+
     def _outputs(self) -> dict[str, float]:
-        hybrid = self.mode == 'hybrid'
-        setpoint = self.speed_setpoint
-        return {CONTROL.mode: mode_code(self.mode),
+        mode = self._mode
+        hybrid = mode == 'hybrid'
+        setpoint = self._setpoint
+        return {CONTROL.mode: mode_code(mode),
                 CONTROL.heave_lock: self.lock,
                 CONTROL.pto_damping_n_s_m: self.damping if hybrid else math.nan,
                 CONTROL.speed_setpoint_m_s: setpoint if hybrid and setpoint is not None
@@ -166,10 +186,27 @@ class ControlStepper:
     def initial_outputs(self) -> dict[str, float]:
         return self._outputs()
 
+    def _follow_helm(self, inputs) -> None:
+        """Take the helm's rudder and speed setpoint of the last step (module docstring)."""
+        rudder = inputs[HELM.rudder_angle_rad]
+        if rudder == rudder:
+            self.rudder = min(max(rudder, -MAX_RUDDER_RAD), MAX_RUDDER_RAD)
+        speed = inputs[HELM.speed_setpoint_m_s]
+        helm_speed = max(speed, 0.0) if speed == speed else None
+        if (helm_speed is None) != (self._helm_speed is None):
+            self._integral = 0.0            # a new speed hold starts its integral afresh
+            before = self._mode
+            self._helm_speed = helm_speed
+            if self._mode != before:
+                self.mode_timeline.append((self._t, self._mode))
+        self._helm_speed = helm_speed
+
     def step(self, t_s, dt_s, inputs):
         p = self.p
         self._t = t_s + dt_s
-        target_lock = 1.0 if self.mode == 'propulsion' else 0.0
+        if p.follow_helm:
+            self._follow_helm(inputs)
+        target_lock = 1.0 if self._mode == 'propulsion' else 0.0
         ramp = dt_s / p.transition_s
         self.lock = min(max(target_lock, self.lock - ramp), self.lock + ramp)
         # the speed filter runs in every mode, so a speed hold starts from the mean speed
@@ -178,7 +215,7 @@ class ControlStepper:
         if self._speed is None:
             self._speed = speed
         self._speed += (speed - self._speed) * dt_s / (p.speed_filter_s + dt_s)
-        if self.mode == 'hybrid':
+        if self._mode == 'hybrid':
             target = self._damping_target(dt_s)
             rate = p.damping_rate_n_s_m_per_s * dt_s
             self.damping = min(max(target, self.damping - rate), self.damping + rate)
@@ -187,10 +224,11 @@ class ControlStepper:
     def _damping_target(self, dt_s: float) -> float:
         p = self.p
         lo, hi = p.min_damping_n_s_m, p.max_damping_n_s_m
-        if self.speed_setpoint is None:
+        setpoint = self._setpoint
+        if setpoint is None:
             return min(max(self.damping_command if self.damping_command is not None
                            else self.damping, lo), hi)
-        error = self.speed_setpoint - self._speed
+        error = setpoint - self._speed
         proposal = self._integral + p.speed_ki_n_s_m3 * error * dt_s
         # conditional integration: stop winding up against a damping limit
         unclipped = lo + p.speed_kp_n_s2_m2 * error + proposal

@@ -181,6 +181,7 @@ class HelmSignals:
     leg_index: str                  # plan leg in force from the next step (0, 1, ...)
     outside_command: str            # 1 while an outside command steers, else 0
     fallbacks: str                  # times the watchdog returned to the plan (a count)
+    station_method: str             # station keeping in use: 0 none, 1 circle, 2 hold
 
 
 HULL = _named(HullSignals, 'hull')

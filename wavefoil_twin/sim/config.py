@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 from wavefoil_twin.core.control import MODES, validate_command
+from wavefoil_twin.core.helm import STATION_METHODS
 from wavefoil_twin.core.hull import FOLLOWING_ADDED_RESISTANCE, SURGE_MODES
 from wavefoil_twin.core.maneuvering import LINEAR_DERIVATIVES
 from wavefoil_twin.core.pto import FOIL_IDS
@@ -100,7 +101,15 @@ SCHEMA: dict[str, Any] = {
                 'speed_setpoint_m_s': Nullable(float),
                 'min_damping_n_s_m': float, 'max_damping_n_s_m': float, 'transition_s': float,
                 'damping_rate_n_s_m_per_s': float, 'speed_kp_n_s2_m2': float,
-                'speed_ki_n_s_m3': float, 'speed_filter_s': float},
+                'speed_ki_n_s_m3': float, 'speed_filter_s': float,
+                'command_timeout_s': Nullable(float)},
+    # the helm (core/helm.py; sim/model.py helm_params): full-scale values, not scaled
+    'helm': {'heading_kp_rad_per_rad': float, 'heading_ki_per_s': float,
+             'heading_kd_s': float, 'lookahead_m': float, 'acceptance_radius_m': float,
+             'station_radius_m': float, 'station_method': str, 'drift_correction': bool,
+             'course_filter_s': float, 'max_crab_deg': float, 'hold_kp_m_s_per_m': float,
+             'hold_max_speed_m_s': float, 'auto_min_drift_m_s': float,
+             'auto_patience_s': float},
     'simulation': {'duration_s': float, 'dt_s': float, 'settle_s': float},
     # horizontal plane (core/maneuvering.py, core/lifting_surface.py; sim/model.py
     # build_maneuvering): lengths at model scale, scaled by hull.scale
@@ -209,7 +218,14 @@ BOUNDS: dict[str, Range] = {
     'control.min_damping_n_s_m': _NONNEG, 'control.max_damping_n_s_m': _POS,
     'control.transition_s': _POS, 'control.damping_rate_n_s_m_per_s': _POS,
     'control.speed_kp_n_s2_m2': _NONNEG, 'control.speed_ki_n_s_m3': _NONNEG,
-    'control.speed_filter_s': _POS,
+    'control.speed_filter_s': _POS, 'control.command_timeout_s': _POS,
+    'helm.heading_kp_rad_per_rad': Range(0.0, 100.0), 'helm.heading_ki_per_s': Range(0.0, 10.0),
+    'helm.heading_kd_s': Range(0.0, 1000.0), 'helm.lookahead_m': _POS,
+    'helm.acceptance_radius_m': _POS, 'helm.station_radius_m': _POS,
+    'helm.course_filter_s': _POS, 'helm.max_crab_deg': Range(0.0, 90.0, hi_open=True),
+    'helm.hold_kp_m_s_per_m': Range(0.0, 10.0), 'helm.hold_max_speed_m_s': Range(0.0, 20.0,
+                                                                                  lo_open=True),
+    'helm.auto_min_drift_m_s': Range(0.0, 20.0), 'helm.auto_patience_s': _POS,
     'simulation.duration_s': _POS, 'simulation.settle_s': _NONNEG,
     'rudder.x_m': Range(-1.0e3, 1.0e3), 'rudder.depth_m': _POS, 'rudder.chord_m': _POS,
     'rudder.span_m': _POS, 'rudder.stall_angle_deg': _ANGLE,
@@ -229,6 +245,7 @@ CHOICES: dict[str, tuple[str, ...]] = {
     'hull.horizontal_plane': HORIZONTAL_PLANE,
     'foil.lift_deficiency': ('theodorsen', 'steady'), 'foil.lift_direction': ('chord', 'flow'),
     'control.mode': MODES,
+    'helm.station_method': STATION_METHODS,
     'maneuvering.linear_derivatives': LINEAR_DERIVATIVES,
 }
 STATION_KEYS = ('x_m', 'beam_m', 'draft_m', 'area_coefficient')

@@ -29,6 +29,7 @@ from wavefoil_twin.core.frames import (
     wrap_deg,
     yaw_from_compass_deg,
 )
+from wavefoil_twin.core.helm import HelmParams, HelmStepper, PlanLeg, wrap_angle
 from wavefoil_twin.core.hull import FoilLever, HullParams, HullStepper
 from wavefoil_twin.core.hull_geometry import HullStations, coefficient_stations, wigley_stations
 from wavefoil_twin.core.lifting_surface import LiftingSurface, RudderParams
@@ -343,11 +344,15 @@ class Vessel:
         return next(s for s in self.steppers if isinstance(s, ControlStepper))
 
 
-def build_vessel(cfg: Mapping, *, strip: StripTheory | None = None) -> Vessel:
+def build_vessel(cfg: Mapping, *, strip: StripTheory | None = None,
+                 plan: Sequence[PlanLeg] | None = None) -> Vessel:
     """Build hull, waves, foils, PTOs and controller from a resolved config.
 
     ``strip``: a StripTheory built earlier for the very same hull; by default the one
     ``strip_theory`` keeps for the hull (its coefficient table takes seconds to compute).
+    ``plan``: the legs a helm follows (core/helm.py). A helm (stepper 'helm', which the
+    controller then follows) is built when a plan is given or the config has a ``helm:``
+    section; otherwise there is none and the run is the same as without this option.
     """
     check_keys(cfg, SCHEMA, '')          # a config changed after loading is checked again
     check_required(cfg)
@@ -430,8 +435,42 @@ def build_vessel(cfg: Mapping, *, strip: StripTheory | None = None) -> Vessel:
     steppers += [PtoStepper(fid, pto) for fid in foils]
     rudder = maneuvering.params.rudder           # its angle_deg: the helm's first command
     control_cfg['rudder_angle_rad'] = math.radians(rudder.angle_deg) if rudder else 0.0
+    helm = plan is not None or 'helm' in cfg
+    if helm:
+        steppers.append(build_helm(cfg, plan or (), maneuvering=maneuvering))
+        control_cfg['follow_helm'] = True
     steppers.append(ControlStepper(_pick(ControlParams, control_cfg, 'control')))
     return Vessel(stations, strip, sea, foils, hull, steppers, maneuvering)
+
+
+def helm_params(cfg: Mapping, maneuvering: Maneuvering | None = None) -> HelmParams:
+    """The HelmParams of a config: its ``helm:`` section (full-scale values, not scaled),
+    the rudder's limits (``rudder:``, scaled as the hull's), ``control.command_timeout_s``
+    and the direction the config's waves come from."""
+    hull_cfg = section(cfg, 'hull')
+    if cfg.get('rudder') is None:
+        raise TwinConfigError('helm: the vessel has no rudder to steer with (add a rudder: '
+                              'section, as config/autonaut5m.yaml has)')
+    if hull_cfg.get('horizontal_plane', 'free') != 'free':
+        raise TwinConfigError(f'helm: hull.horizontal_plane must be free to steer, got '
+                              f'{shown(hull_cfg.get("horizontal_plane"))}')
+    if maneuvering is None:
+        maneuvering = build_vessel({k: v for k, v in cfg.items() if k != 'helm'}).maneuvering
+    rudder = maneuvering.params.rudder
+    heading, axis = sea_axis(section(cfg, 'waves'), initial_yaw_rad(cfg))
+    waves_from = axis if heading == 'head' else wrap_angle(axis + math.pi)
+    return _pick(HelmParams, section(cfg, 'helm'), 'helm', max_rudder_rad=rudder.max_angle_rad,
+                 max_rudder_rate_rad_s=rudder.max_rate_rad_s, waves_from_yaw_rad=waves_from,
+                 command_timeout_s=section(cfg, 'control').get('command_timeout_s'))
+
+
+def build_helm(cfg: Mapping, plan: Sequence[PlanLeg] = (), dt_s: float | None = None, *,
+               maneuvering: Maneuvering | None = None) -> HelmStepper:
+    """The helm stepper of a config following ``plan`` (core/helm.py) at macro step ``dt_s``
+    (default the config's ``simulation.dt_s``); ``maneuvering`` is the vessel's, if built."""
+    if dt_s is None:
+        dt_s = simulation_settings(cfg)[1]
+    return HelmStepper(helm_params(cfg, maneuvering), plan, dt_s=dt_s)
 
 
 def set_rudder_command(steppers: Sequence[Stepper], angle_rad: float) -> None:
@@ -457,9 +496,10 @@ def _wave_table(hull_cfg: Mapping, strip: StripTheory, rho: float,
                                                                  g_m_s2=g)
 
 
-def build_steppers(cfg: Mapping) -> list[Stepper]:
-    """The steppers named 'wave', 'hull', 'foil.<id>', 'pto.<id>', 'control'."""
-    return build_vessel(cfg).steppers
+def build_steppers(cfg: Mapping, plan: Sequence[PlanLeg] | None = None) -> list[Stepper]:
+    """The steppers named 'wave', 'hull', 'foil.<id>', 'pto.<id>', 'control' (and 'helm'
+    with a ``helm:`` section or a ``plan``, see build_vessel)."""
+    return build_vessel(cfg, plan=plan).steppers
 
 
 def simulation_settings(cfg: Mapping) -> tuple[float, float, float]:
@@ -479,8 +519,8 @@ def simulation_settings(cfg: Mapping) -> tuple[float, float, float]:
     return duration, dt, settle
 
 
-__all__ = ['build_vessel', 'build_steppers', 'build_stations', 'simulation_settings',
-           'strip_theory', 'strip_cache_dir', 'math']
+__all__ = ['build_vessel', 'build_steppers', 'build_helm', 'helm_params', 'build_stations',
+           'simulation_settings', 'strip_theory', 'strip_cache_dir', 'math']
 
 
 def build_maneuvering(cfg: Mapping, stations: HullStations, *, mass_kg: float,
