@@ -3,9 +3,11 @@
 One process per node, the same layout `wavefoil-twin graph --processes` starts here without
 launch. Arguments: config_file (YAML path), dt_s, duration_s, mode (lockstep | realtime),
 bag_dir (recorder output, must not exist). Every node gets the same config so all build the
-same steppers; the foil and PTO executables run twice (fwd, aft).
+same steppers; the foil and PTO executables run twice (fwd, aft). with_helm:=true adds the
+helm node (for a config with a helm: section; the graph CLI starts it by itself).
 """
 from launch.actions import DeclareLaunchArgument
+from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
@@ -37,7 +39,11 @@ def generate_launch_description():
         node('foil', 'foil_aft', foil_id='aft'),
         node('pto_generator', 'pto_fwd', pto_id='fwd'),
         node('pto_generator', 'pto_aft', pto_id='aft'),
+        DeclareLaunchArgument('with_helm', default_value='false',
+                              description='true: start the helm node (config with helm:)'),
         node('mode_controller', 'mode_controller'),
+        Node(package=PACKAGE, executable='helm', name='helm', output='screen',
+             parameters=[common], condition=IfCondition(LaunchConfiguration('with_helm'))),
         node('recorder', 'recorder', bag_dir=LaunchConfiguration('bag_dir')),
         node('sim_clock', 'sim_clock', duration_s=LaunchConfiguration('duration_s')),
     ])

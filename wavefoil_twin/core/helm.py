@@ -47,6 +47,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Sequence
 
+from wavefoil_twin.core.geodesy import GeoOrigin, enu_from_geodetic
 from wavefoil_twin.core.signals import HELM, HULL
 from wavefoil_twin.errors import TwinConfigError, is_number, shown
 
@@ -115,6 +116,7 @@ class HelmParams:
     auto_patience_s: float = 120.0              # auto: outside the radius this long -> circle
     waves_from_yaw_rad: float = math.pi         # ENU yaw the waves come from (the config's)
     command_timeout_s: float | None = None      # watchdog (None: outside commands stay)
+    origin: GeoOrigin = field(default_factory=GeoOrigin)   # odom's WGS-84 origin
 
     def __post_init__(self) -> None:
         for key in ('max_rudder_rad', 'max_rudder_rate_rad_s', 'lookahead_m',
@@ -359,9 +361,22 @@ class HelmStepper:
     def command(self, *, heading_rad: float | None = None,
                 rudder_angle_rad: float | None = None,
                 goal_m: tuple[float, float] | None = None,
+                goal_fix_deg: tuple[float, float] | None = None,
                 station_method: str | None = None) -> None:
         """Take outside commands; they apply from the next step. Invalid ones raise and change
-        nothing. A heading or goal replaces a rudder override and the other way round."""
+        nothing. A heading or goal replaces a rudder override and the other way round.
+
+        ``goal_m`` is (east, north) in odom [m]; ``goal_fix_deg`` the same goal as WGS-84
+        (latitude, longitude) [deg], converted about ``HelmParams.origin``.
+        """
+        if goal_fix_deg is not None:
+            try:
+                lat, lon = (float(goal_fix_deg[0]), float(goal_fix_deg[1]))
+            except (TypeError, ValueError, IndexError):
+                raise TwinConfigError(f'goal fix command must be (latitude_deg, '
+                                      f'longitude_deg), got {shown(goal_fix_deg)}') from None
+            east, north, _ = enu_from_geodetic(self.p.origin, lat, lon)
+            goal_m = (east, north)
         if heading_rad is not None and not is_number(heading_rad, finite=True):
             raise TwinConfigError(f'heading command must be a finite yaw [rad], got '
                                   f'{shown(heading_rad)}')

@@ -20,8 +20,10 @@ from dataclasses import dataclass
 from typing import Iterable, Sequence
 
 from wavefoil_twin.core.control import MODES
+from wavefoil_twin.core.helm import STATION_CODES, STATION_METHODS
 from wavefoil_twin.core.signals import (
     CONTROL,
+    HELM,
     HULL,
     WAVE,
     foil_signals,
@@ -40,6 +42,7 @@ JOINTS = 'sensor_msgs/msg/JointState'
 CLOCK = 'rosgraph_msgs/msg/Clock'
 FLOAT = 'std_msgs/msg/Float64'
 STRING = 'std_msgs/msg/String'
+NAVSATFIX = 'sensor_msgs/msg/NavSatFix'
 
 CLOCK_TOPIC = 'clock'
 PROGRESS_TOPIC = 'recorder/progress'
@@ -47,6 +50,11 @@ MODE_TOPIC = 'control/mode'
 SPEED_SETPOINT_TOPIC = 'control/speed_setpoint'
 PTO_DAMPING_TOPIC = 'control/pto_damping'
 RUDDER_TOPIC = 'control/rudder_angle'
+# the helm's commands (ros/nodes/helm.py)
+HEADING_TOPIC = 'control/heading'
+GOAL_TOPIC = 'control/goal'
+GOAL_FIX_TOPIC = 'control/goal/fix'
+STATION_KEEPING_TOPIC = 'control/station_keeping'
 
 
 @dataclass(frozen=True)
@@ -302,7 +310,29 @@ def _control() -> tuple[Template, ...]:
         description='Controller outputs (named scalars).'),)
 
 
-TEMPLATES: tuple[Template, ...] = _wave() + _hull() + _foil() + _pto() + _control()
+def _helm() -> tuple[Template, ...]:
+    codes = ', '.join(f'{int(v)} {k}' for k, v in STATION_CODES.items())
+    return (Template('helm/state', JOINTS, 'helm', kind='scalars', fields=(
+        F('rudder_angle_rad', HELM.rudder_angle_rad, 'rad', 'rudder angle the helm asks, + '
+          'turns to port; NaN: the helm does not steer'),
+        F('heading_setpoint_rad', HELM.heading_setpoint_rad, 'rad', 'ENU yaw the heading loop '
+          'steers to; NaN: none'),
+        F('speed_setpoint_m_s', HELM.speed_setpoint_m_s, 'm/s', 'speed hold asked of the '
+          'controller (station keeping by hold); NaN: none'),
+        F('cross_track_m', HELM.cross_track_m, 'm', 'signed distance from the track line (+ to '
+          'port of it; on a station circle + inside); NaN: no track'),
+        F('distance_to_target_m', HELM.distance_to_target_m, 'm', 'to the active waypoint or '
+          'the station point; NaN: none'),
+        F('leg_index', HELM.leg_index, '1', 'plan leg in force from the next step (0, 1, ...)'),
+        F('outside_command', HELM.outside_command, '1', '1 while an outside command steers'),
+        F('fallbacks', HELM.fallbacks, '1', 'times the command watchdog returned to the plan'),
+        F('station_method', HELM.station_method, '1', f'station keeping in use: {codes}')),
+        description='Helm outputs: guidance, heading setpoint and the rudder it asks (named '
+        'scalars).'),)
+
+
+TEMPLATES: tuple[Template, ...] = (_wave() + _hull() + _foil() + _pto() + _control()
+                                   + _helm())
 
 EXTRA_TOPICS: tuple[ExtraTopic, ...] = (
     ExtraTopic(CLOCK_TOPIC, CLOCK, 'CLOCK', 'sim_clock', ('every lockstep node',), 's',
@@ -313,9 +343,20 @@ EXTRA_TOPICS: tuple[ExtraTopic, ...] = (
                'speed setpoint command, >= 0'),
     ExtraTopic(PTO_DAMPING_TOPIC, FLOAT, 'COMMAND', '', ('mode_controller',), 'N s/m',
                'PTO damping command, >= 0'),
-    ExtraTopic(RUDDER_TOPIC, FLOAT, 'COMMAND', '', ('mode_controller',), 'rad',
+    ExtraTopic(RUDDER_TOPIC, FLOAT, 'COMMAND', '', ('mode_controller', 'helm'), 'rad',
                'rudder angle command, + turns to port, |angle| <= pi/2 (the rudder clips it '
-               'to its own limit)'),
+               'to its own limit); when a helm runs the helm takes it (an override of its '
+               'steering), else mode_controller'),
+    ExtraTopic(HEADING_TOPIC, FLOAT, 'COMMAND', '', ('helm',), 'rad',
+               'heading to hold: ENU yaw, counter-clockwise from east'),
+    ExtraTopic(GOAL_TOPIC, POINT, 'COMMAND', '', ('helm',), 'm',
+               'goal point in odom (point.x east, point.y north of the start): the helm goes '
+               'there and keeps station at it'),
+    ExtraTopic(GOAL_FIX_TOPIC, NAVSATFIX, 'COMMAND', '', ('helm',), 'deg',
+               'the same goal as WGS-84 latitude/longitude (navigation.origin_* is odom\'s '
+               'origin)'),
+    ExtraTopic(STATION_KEEPING_TOPIC, STRING, 'COMMAND', '', ('helm',), '-',
+               f'keep station at the goal (or here if none) by one of {STATION_METHODS}'),
     ExtraTopic(PROGRESS_TOPIC, CLOCK, 'LOCKSTEP', 'recorder', ('sim_clock',), 's',
                'newest step the recorder holds completely (lockstep flow control)',
                recorded=False),

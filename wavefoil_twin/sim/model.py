@@ -29,6 +29,7 @@ from wavefoil_twin.core.frames import (
     wrap_deg,
     yaw_from_compass_deg,
 )
+from wavefoil_twin.core.geodesy import GeoOrigin
 from wavefoil_twin.core.helm import HelmParams, HelmStepper, PlanLeg, wrap_angle
 from wavefoil_twin.core.hull import FoilLever, HullParams, HullStepper
 from wavefoil_twin.core.hull_geometry import HullStations, coefficient_stations, wigley_stations
@@ -461,7 +462,17 @@ def helm_params(cfg: Mapping, maneuvering: Maneuvering | None = None) -> HelmPar
     waves_from = axis if heading == 'head' else wrap_angle(axis + math.pi)
     return _pick(HelmParams, section(cfg, 'helm'), 'helm', max_rudder_rad=rudder.max_angle_rad,
                  max_rudder_rate_rad_s=rudder.max_rate_rad_s, waves_from_yaw_rad=waves_from,
-                 command_timeout_s=section(cfg, 'control').get('command_timeout_s'))
+                 command_timeout_s=section(cfg, 'control').get('command_timeout_s'),
+                 origin=geo_origin(cfg))
+
+
+def geo_origin(cfg: Mapping) -> GeoOrigin:
+    """odom's WGS-84 origin: ``navigation.origin_latitude_deg``, ``origin_longitude_deg``,
+    ``origin_altitude_m`` (core.geodesy's defaults for those not given)."""
+    nav = section(cfg, 'navigation')
+    keys = {'latitude_deg': 'origin_latitude_deg', 'longitude_deg': 'origin_longitude_deg',
+            'altitude_m': 'origin_altitude_m'}
+    return GeoOrigin(**{k: nav[v] for k, v in keys.items() if v in nav})
 
 
 def build_helm(cfg: Mapping, plan: Sequence[PlanLeg] = (), dt_s: float | None = None, *,

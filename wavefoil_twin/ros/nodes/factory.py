@@ -12,6 +12,8 @@ def executable(stepper_name: str) -> tuple[str, dict]:
         return 'hull_dynamics', {}
     if stepper_name == 'control':
         return 'mode_controller', {}
+    if stepper_name == 'helm':
+        return 'helm', {}
     kind, _, ident = stepper_name.partition('.')
     if kind == 'foil' and ident:
         return 'foil', {'foil_id': ident}
@@ -33,5 +35,8 @@ def make_node(stepper_name: str, **kwargs):
     if module == 'mode_controller':
         from wavefoil_twin.ros.nodes.mode_controller import ModeControllerNode
         return ModeControllerNode(**kwargs)
+    if module == 'helm':
+        from wavefoil_twin.ros.nodes.helm import HelmNode
+        return HelmNode(**kwargs)
     from wavefoil_twin.ros.nodes.lockstep import LockstepNode
     return LockstepNode(stepper_name, name, **kwargs)

@@ -3,7 +3,8 @@
 /control/mode (std_msgs/String), /control/speed_setpoint, /control/pto_damping and
 /control/rudder_angle (std_msgs/Float64) call the stepper's command(); an invalid command is
 rejected with the reason logged and the previous command stays in force. Commands take effect
-from the next macro step.
+from the next macro step. When a helm runs (the controller follows it), the helm node takes
+/control/rudder_angle instead.
 """
 from std_msgs.msg import Float64, String
 
@@ -36,9 +37,10 @@ class ModeControllerNode(LockstepNode):
         self.create_subscription(Float64, PTO_DAMPING_TOPIC,
                                  lambda m: self._command('pto_damping_n_s_m', m.data),
                                  qos.COMMAND)
-        self.create_subscription(Float64, RUDDER_TOPIC,
-                                 lambda m: self._command('rudder_angle_rad', m.data),
-                                 qos.COMMAND)
+        if not self.stepper.p.follow_helm:
+            self.create_subscription(Float64, RUDDER_TOPIC,
+                                     lambda m: self._command('rudder_angle_rad', m.data),
+                                     qos.COMMAND)
 
     def _command(self, key: str, value) -> None:
         try:
