@@ -7,7 +7,8 @@ Three layers, each a small piece, driven by ``HelmStepper`` (stepper 'helm'):
   rudder's angle and rate limits, and conditional integration as the anti-windup: the integral
   only moves while the command is not clipped, or when moving it takes the command off the
   limit. For the first-order Nomoto model T r' + r = K delta (Fossen 2011, eq. 7.15) the loop
-  with delta = kp e + ki int(e) - kd r is third order; with the default gains on the 5 m
+  with delta = kp e + ki int(e) - kd (r - r_ref) is third order (r_ref: the steady turn rate
+  the guidance asks, U/R on a station circle, else 0); with the default gains on the 5 m
   vessel (K ~ 0.04 1/s, T ~ 1 s at 0.55 m/s, core/maneuvering.py turn_gains) the dominant pole
   is near -K kp / (1 + K kd) and the response is close to critically damped.
 
@@ -105,7 +106,8 @@ class HelmParams:
     heading_kd_s: float = 4.0                   # rudder per yaw rate [rad / (rad/s)]
     lookahead_m: float = 25.0                   # LOS lookahead Delta (5 L: a slow vessel)
     acceptance_radius_m: float = 5.0            # a waypoint is reached inside it
-    station_radius_m: float = 25.0              # station keeping: the circle / hold radius
+    station_radius_m: float = 40.0              # station keeping: circle / hold radius (> 1.5
+                                                # turning circles: 22 m at full rudder, 5 m)
     station_method: str = 'circle'              # circle | hold | auto
     drift_correction: bool = True               # LOS steers the course over ground
     course_filter_s: float = 20.0               # low-pass of the current and the speed
@@ -202,15 +204,22 @@ class HeadingPid:
         self.integral = 0.0
         self.command = command_rad
 
-    def rudder(self, error_rad: float, yaw_rate_rad_s: float, dt_s: float) -> float:
-        """The rudder command [rad] for heading error ``error_rad`` (already wrapped)."""
+    def rudder(self, error_rad: float, yaw_rate_rad_s: float, dt_s: float,
+               rate_ref_rad_s: float = 0.0) -> float:
+        """The rudder command [rad] for heading error ``error_rad`` (already wrapped), the
+        measured yaw rate and the setpoint's own steady rate ``rate_ref_rad_s`` (a turn the
+        guidance asks for, U/R on a station circle; 0 on a heading or a straight track)."""
         p = self.p
-        base = p.heading_kp_rad_per_rad * error_rad - p.heading_kd_s * yaw_rate_rad_s
+        base = (p.heading_kp_rad_per_rad * error_rad
+                - p.heading_kd_s * (yaw_rate_rad_s - rate_ref_rad_s))
         proposal = self.integral + p.heading_ki_per_s * error_rad * dt_s
         unclipped = base + proposal
-        limited = self._limit(unclipped, dt_s)
-        # integrate only while not clipped, or when the integration takes the command back
-        if limited == unclipped or (proposal - self.integral) * (unclipped - limited) < 0.0:
+        limit = p.max_rudder_rad
+        clipped = min(max(unclipped, -limit), limit)
+        # integrate only while the angle limit does not clip, or when the integration takes
+        # the command back (the rate limit is left out: the wave-frequency part of the yaw
+        # rate meets it briefly all the time, and would stop the integral for good)
+        if clipped == unclipped or (proposal - self.integral) * (unclipped - clipped) < 0.0:
             self.integral = proposal
         self.command = self._limit(base + self.integral, dt_s)
         return self.command
@@ -355,6 +364,8 @@ class HelmStepper:
         self._pos = (0.0, 0.0)
         self._current: list[float] | None = None    # low-passed ground - water velocity
         self._speed = 0.0                            # low-passed surge speed [m/s]
+        self._sway = 0.0                             # low-passed sway speed [m/s]
+        self._rate_ref = 0.0                         # yaw rate the guidance asks [rad/s]
         self._outputs = self._initial()
 
     # -- outside commands ---------------------------------------------------------------
@@ -503,25 +514,31 @@ class HelmStepper:
         c, s = math.cos(psi), math.sin(psi)
         ce, cn = ve - (u * c - v * s), vn - (u * s + v * c)
         if self._current is None:
-            self._current, self._speed = [ce, cn], u
+            self._current, self._speed, self._sway = [ce, cn], u, v
             return
         k = dt_s / (self.p.course_filter_s + dt_s)
         cur = self._current
         cur[0] += (ce - cur[0]) * k
         cur[1] += (cn - cur[1]) * k
         self._speed += (u - self._speed) * k
+        self._sway += (v - self._sway) * k
 
     def _crab_rad(self, chi_rad: float) -> float:
-        """The crab angle beta [rad] that makes good the course ``chi_rad`` in the measured
-        current: U sin(beta) = Vc across the course (+ to port), U the low-passed speed
-        through the water; within +-max_crab_deg. Taken from the world-fixed current, not
-        from the course made good, so it does not lag the vessel's turns."""
-        cur, speed = self._current, self._speed
+        """The crab angle [rad], heading minus course, that makes good the course ``chi_rad``:
+        the vessel's own drift angle through the water, atan2(v, u) of the low-passed surge
+        and sway (a turn's sideslip, the leeway of a sea on the beam), plus asin(Vc / U) of
+        the measured current Vc across the course (+ to port) at the speed U through the
+        water; within +-max_crab_deg. Both are taken in frames that do not turn with the
+        course made good (body axes, the world-fixed current), so the correction does not
+        lag the vessel's turns."""
+        cur, u, v = self._current, self._speed, self._sway
+        speed = math.hypot(u, v)
         if not self.p.drift_correction or cur is None or speed < 0.05:
             return 0.0
         across = -cur[0] * math.sin(chi_rad) + cur[1] * math.cos(chi_rad)
-        limit = math.sin(math.radians(self.p.max_crab_deg))
-        return math.asin(min(max(across / speed, -limit), limit))
+        limit = math.radians(self.p.max_crab_deg)
+        beta = math.atan2(v, u) + math.asin(min(max(across / speed, -1.0), 1.0))
+        return min(max(beta, -limit), limit)
 
     def _steer(self, target: _Target | None, pos, inputs, dt_s: float, key) -> dict:
         nan = math.nan
@@ -540,10 +557,12 @@ class HelmStepper:
             out[HELM.rudder_angle_rad] = self.pid.hold(target.rudder_rad, dt_s)
             return out
         heading = target.heading_rad
+        self._rate_ref = 0.0
         if heading is None:
             heading = self._guidance(target, pos, psi, out, key)
         out[HELM.heading_setpoint_rad] = heading
-        out[HELM.rudder_angle_rad] = self.pid.rudder(wrap_angle(heading - psi), r, dt_s)
+        out[HELM.rudder_angle_rad] = self.pid.rudder(wrap_angle(heading - psi), r, dt_s,
+                                                     self._rate_ref)
         return out
 
     def _guidance(self, target: _Target, pos, psi: float, out: dict, key) -> float:
@@ -592,6 +611,7 @@ class HelmStepper:
             chi, error = circle_course(pos, target.station, target.station_radius_m,
                                        p.lookahead_m)
             out[HELM.cross_track_m] = -error        # + inside the circle (to port, ccw)
+            self._rate_ref = self._speed / (target.station_radius_m + max(error, 0.0) + 1e-9)
             return wrap_angle(chi - self._crab_rad(chi))
         return self._hold(target, pos, out)
 
