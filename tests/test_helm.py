@@ -92,7 +92,7 @@ def test_heading_step_settles_in_band_with_bounded_overshoot_and_rudder_limits()
         assert np.all(np.isfinite(rudder))
         assert np.abs(rudder).max() <= max_angle + 1e-12
         assert np.abs(np.diff(rudder)).max() <= max_step * (1 + 1e-9)
-    assert np.abs(ts[HELM.rudder_angle_rad]).max() == pytest.approx(max_angle)  # it saturated
+    assert np.abs(ts[HELM.rudder_angle_rad][1:]).max() == pytest.approx(max_angle)  # it saturated
     assert np.array_equal(ts[CONTROL.rudder_angle_rad][2:], ts[HELM.rudder_angle_rad][1:-1])
 
 
@@ -165,19 +165,20 @@ def test_cross_track_error_in_a_cross_current_decays_to_the_law_s_steady_value(c
 
 
 def test_arrival_inside_the_acceptance_radius_switches_the_leg():
-    """goto (60, 25) then a route: the leg ends at the first step inside 5 m, and
-    helm.leg_index says so at that very step (the next leg is in force from the next)."""
-    plan = [PlanLeg(kind='goto', waypoints_m=((60.0, 25.0),), max_steps=int(200.0 / DT)),
+    """goto (40, 15) then a route: the leg ends at the first step inside 5 m, and
+    helm.leg_index says so at that very step (the next leg is in force from the next); the
+    route, too long for its 30 s, ends at its time limit."""
+    plan = [PlanLeg(kind='goto', waypoints_m=((40.0, 15.0),), max_steps=int(200.0 / DT)),
             PlanLeg(kind='route', waypoints_m=((140.0, 25.0), (200.0, 60.0)),
-                    max_steps=int(40.0 / DT), acceptance_radius_m=3.0)]
-    ts, helm = run_plan(plan, 150.0)
+                    max_steps=int(30.0 / DT), acceptance_radius_m=3.0)]
+    ts, helm = run_plan(plan, 130.0)
     leg, step, reason = helm.leg_log[0]
     assert (leg, reason) == (0, 'arrived')
-    d = np.hypot(ts[HULL.east_m] - 60.0, ts[HULL.north_m] - 25.0)
+    d = np.hypot(ts[HULL.east_m] - 40.0, ts[HULL.north_m] - 15.0)
     assert d[step - 1] <= 5.0 < d[:step - 1].min()               # first step inside 5 m
     index = ts[HELM.leg_index]
     assert np.all(index[:step] == 0.0) and index[step] == 1.0
-    assert helm.leg_log[1] == (1, step + int(40.0 / DT), 'time limit')
+    assert helm.leg_log[1] == (1, step + int(30.0 / DT), 'time limit')
     assert index[-1] == 2.0                                      # the plan is done
 
 
