@@ -107,6 +107,7 @@ control:
   mode: propulsion
   pto_damping_n_s_m: null          # full scale when given; null: none
   speed_setpoint_m_s: null         # full scale when given; null: none
+  command_timeout_s: null          # helm watchdog [s] (config/fleur.yaml); null: none
 
 rudder:                            # model scale like the hull (x lambda), angles unscaled
   # Thesis Fig. 4.2: FLEUR's rudder sits forward of the aft foil; its size is not given, nor
@@ -125,6 +126,19 @@ maneuvering:                       # sway/yaw model (core/maneuvering.py)
   cross_flow_drag_coefficient: 0.7 # Hoerner's 2-D curve at B/2T = 1.6
   linear_derivatives: clarke1983   # Clarke, Gedling & Hine (1983) | none
   # strut_chord_m: the foil struts' chord as keels; default hull.strut_chord_m
+
+# The helm (core/helm.py; every key in config/fleur.yaml): full-scale values. No section: no
+# helm unless a mission's legs need one (`--set helm.lookahead_m=25` or a `helm: {}` runs one
+# with these defaults, tuned on this vessel: it turns at about 1.5 deg/s with 35 deg of rudder,
+# on a circle of about 22 m).
+# helm:
+#   heading_kp_rad_per_rad: 3.0
+#   heading_ki_per_s: 0.03
+#   heading_kd_s: 4.0
+#   lookahead_m: 25.0
+#   acceptance_radius_m: 5.0
+#   station_radius_m: 40.0
+#   station_method: circle
 
 simulation:
   duration_s: 90.0                 # 60 s x sqrt(lambda)

@@ -92,6 +92,9 @@ control:
   speed_filter_s: 5.0              # low-pass of the measured speed: a few wave periods, so the
   #                                  loop follows the mean speed, not each wave's surge
   transition_s: 2.0                # heave lock ramp on a mode change
+  command_timeout_s: null          # helm watchdog [s], > 0: this long without an outside
+  #                                  command (control/heading, rudder_angle, goal, station_keeping)
+  #                                  the helm returns to the plan and counts it; null: none
   damping_rate_n_s_m_per_s: 500.0  # damping command rate limit
 
 simulation:
@@ -116,3 +119,24 @@ simulation:
 #   cross_flow_drag_coefficient: 0.7  # Hoerner's 2-D cross-flow C_D, [0, 3]
 #   strut_chord_m: 0.06            # the foil struts as keels; default hull.strut_chord_m
 #   linear_derivatives: clarke1983 # Clarke, Gedling & Hine (1983) | none
+#
+# The helm (core/helm.py): heading autopilot, line-of-sight guidance, station keeping. A helm
+# section (or a mission with goto/route/station_keep legs or leg headings) runs one; it needs a
+# rudder section (a helm without a rudder is a config error) and hull.horizontal_plane free.
+# Values are full scale (not scaled by hull.scale); the rudder's limits are the rudder's.
+# helm:
+#   heading_kp_rad_per_rad: 3.0    # heading PID: rudder [rad] per heading error [rad]
+#   heading_ki_per_s: 0.03         #   per integrated error [rad/(rad s)] (conditional integration)
+#   heading_kd_s: 4.0              #   per yaw rate [rad/(rad/s)], on the measured rate (no kick)
+#   lookahead_m: 25.0              # LOS lookahead distance [m] (5 L of the 5 m vessel)
+#   acceptance_radius_m: 5.0       # a waypoint is reached inside it [m]
+#   station_radius_m: 40.0         # station keeping radius [m]: circle orbit, hold limit
+#   station_method: circle         # circle | hold | auto (default of station keeping)
+#   drift_correction: true         # LOS steers the course over ground (crab angle from the
+#   #                                measured current and drift angle); false: the heading
+#   course_filter_s: 20.0          # low-pass of the measured current, speed and sway [s]
+#   max_crab_deg: 30.0             # largest crab angle the correction applies [deg], [0, 90)
+#   hold_kp_m_s_per_m: 0.02        # hold: speed setpoint per m of upwave offset [m/s per m]
+#   hold_max_speed_m_s: 1.0        # hold: largest speed setpoint [m/s]
+#   auto_min_drift_m_s: 0.2        # auto: hold from this measured current against the waves
+#   auto_patience_s: 120.0         # auto: holding but outside the radius this long -> circle

@@ -8,6 +8,7 @@ from the next macro step. When a helm runs (the controller follows it), the helm
 """
 from std_msgs.msg import Float64, String
 
+from wavefoil_twin.core.signals import HELM
 from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.ros import qos
 from wavefoil_twin.ros.nodes.lockstep import LockstepNode
@@ -37,7 +38,7 @@ class ModeControllerNode(LockstepNode):
         self.create_subscription(Float64, PTO_DAMPING_TOPIC,
                                  lambda m: self._command('pto_damping_n_s_m', m.data),
                                  qos.COMMAND)
-        if not self.stepper.p.follow_helm:
+        if HELM.rudder_angle_rad not in self.stepper.input_signals:     # no helm runs
             self.create_subscription(Float64, RUDDER_TOPIC,
                                      lambda m: self._command('rudder_angle_rad', m.data),
                                      qos.COMMAND)
