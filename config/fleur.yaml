@@ -138,5 +138,6 @@ simulation:
 #   max_crab_deg: 30.0             # largest crab angle the correction applies [deg], [0, 90)
 #   hold_kp_m_s_per_m: 0.02        # hold: speed setpoint per m of upwave offset [m/s per m]
 #   hold_max_speed_m_s: 1.0        # hold: largest speed setpoint [m/s]
-#   auto_min_drift_m_s: 0.2        # auto: hold from this measured current against the waves
+#   auto_min_drift_ratio: 0.8      # auto: hold when the measured current against the waves
+#   #                                is at least this times the speed through the water
 #   auto_patience_s: 120.0         # auto: holding but outside the radius this long -> circle

@@ -214,17 +214,20 @@ def test_circle_station_keeping_stays_on_the_circle_over_orbits_in_a_sea():
     assert helm.station_log == [(0, 1, 'circle')]
 
 
-def test_hold_keeps_station_against_a_current_and_recovers_energy():
+@pytest.mark.parametrize('method', ['hold', 'auto'])
+def test_hold_keeps_station_against_a_current_and_recovers_energy(method):
     """Thesis 5.6.6: in a 0.49 m/s current setting downwave (west), heading into the waves with
     the speed hold on the along-wave offset keeps the vessel at the point while the PTO
     recovers energy (hybrid mode). At 0.49 m/s the current is within the speeds the vessel
-    makes through the water between its minimum and maximum damping (0.488-0.501 m/s)."""
+    makes through the water between its minimum and maximum damping (0.488-0.501 m/s), and
+    auto picks hold there."""
     plan = [PlanLeg(kind='station_keep', waypoints_m=((0.0, 0.0),), max_steps=10 ** 6,
-                    station_steps=10 ** 6, station_method='hold')]
+                    station_steps=10 ** 6, station_method=method)]
     ts, helm = run_plan(plan, 300.0, ['current.speed_m_s=0.49', 'current.direction_to_deg=270'])
     d = ts[HELM.distance_to_target_m][1:]
     assert d.mean() < 0.25 * 40.0 and d.max() < 40.0
     assert set(ts[HELM.station_method][1:]) == {2.0}
+    assert helm.station_log == [(0, 1, 'hold')]
     assert ts[CONTROL.mode][-1] == 2.0                           # hybrid while holding
     assert np.isfinite(ts[CONTROL.speed_setpoint_m_s][-1])
     assert ts['pto.fwd.energy_j'][-1] + ts['pto.aft.energy_j'][-1] > 0.0
@@ -233,20 +236,24 @@ def test_hold_keeps_station_against_a_current_and_recovers_energy():
 
 def test_auto_holds_in_a_current_against_the_waves_and_circles_otherwise():
     """The stated criterion (core/helm.py): hold when the measured current against the waves
-    is at least auto_min_drift_m_s, circle otherwise, and circle for the rest of the station
-    when holding leaves the vessel outside the radius for auto_patience_s."""
-    p = params(auto_min_drift_m_s=0.2, auto_patience_s=10.0, waves_from_yaw_rad=0.0)
+    is at least auto_min_drift_ratio times the speed through the water, circle otherwise,
+    and circle for the rest of the station when holding leaves the vessel outside the radius
+    for auto_patience_s."""
+    p = params(auto_min_drift_ratio=0.8, auto_patience_s=10.0, waves_from_yaw_rad=0.0)
     leg = PlanLeg(kind='station_keep', waypoints_m=((0.0, 0.0),), max_steps=10 ** 6,
                   station_steps=10 ** 6, station_method='auto')
     still = HelmStepper(p, [leg], dt_s=0.1)
     out = still.step(0.0, 0.1, inputs())
     assert out[HELM.station_method] == 1.0 and still.station_log == [(0, 1, 'circle')]
+    weak = HelmStepper(p, [leg], dt_s=0.1)         # 0.3 m/s against, making 0.5 m/s
+    out = weak.step(0.0, 0.1, inputs(u=0.5, ve=0.2, vn=0.0))
+    assert out[HELM.station_method] == 1.0 and weak.station_log == [(0, 1, 'circle')]
     current = HelmStepper(p, [leg], dt_s=0.1)      # 0.3 m/s to the west, vessel at rest
     out = current.step(0.0, 0.1, inputs(u=0.0, ve=-0.3, vn=0.0))
     assert out[HELM.station_method] == 2.0 and current.station_log == [(0, 1, 'hold')]
     assert out[HELM.speed_setpoint_m_s] == pytest.approx(0.3)
-    for n in range(1, 102):                        # set 30 m upwave: outside for > 10 s
-        out = current.step(n * 0.1, 0.1, inputs(east=30.0, u=0.0, ve=-0.3, vn=0.0))
+    for n in range(1, 102):                        # 50 m upwave (radius 40): outside > 10 s
+        out = current.step(n * 0.1, 0.1, inputs(east=50.0, u=0.0, ve=-0.3, vn=0.0))
     assert out[HELM.station_method] == 1.0
     assert current.station_log == [(0, 1, 'hold'), (0, 102, 'circle')]
 

@@ -31,12 +31,16 @@ Three layers, each a small piece, driven by ``HelmStepper`` (stepper 'helm'):
   0, u_max), where u_drift is the measured current against the waves (the vessel's velocity
   over ground minus through the water, low-passed), and the heading corrects the cross-wave
   offset by the LOS law), or ``auto``: hold while the sea allows it, circle otherwise. The
-  criterion: auto holds when the measured current against the waves is at least
-  ``auto_min_drift_m_s`` (there is a drift for the thrust to balance; in still water the
-  vessel cannot stop, it only sails slower) and turns to circling for the rest of the
-  station if holding leaves the vessel outside the station radius for ``auto_patience_s``
-  (the vessel cannot make way against the sea at maximum damping, or cannot slow down
-  enough). ``HELM.station_method`` says which method steers.
+  criterion, taken when the vessel first reaches the station: hold when the measured current
+  against the waves is at least ``auto_min_drift_ratio`` times the speed the vessel makes
+  through the water (low-passed; and at least MIN_DRIFT_M_S). The PTO damping only trims the
+  speed between its minimum- and maximum-damping values (on the 5 m vessel in its head sea
+  0.488 and 0.501 m/s in hybrid mode, 0.551 m/s with the foils locked), so a smaller drift
+  cannot be balanced: the vessel would sail off upwave; in still water it cannot stop at
+  all. Holding, auto turns to circling for the rest of the station if the vessel stays
+  outside the station radius for ``auto_patience_s`` (it cannot make way against the sea at
+  maximum damping, or cannot slow down enough). ``HELM.station_method`` and
+  ``HelmStepper.station_log`` say which method steers.
 
 Outside commands (``HelmStepper.command``: heading, rudder override, goal, station method)
 take precedence over the plan while fresh; after ``command_timeout_s`` without one the helm
@@ -59,6 +63,7 @@ STATION_CODES = {'none': 0.0, 'circle': 1.0, 'hold': 2.0}
 # why a plan leg ended (HelmStepper.leg_log)
 ARRIVED, KEPT, TIME_LIMIT, DURATION = 'arrived', 'kept', 'time limit', 'duration'
 TWO_PI = 2.0 * math.pi
+MIN_DRIFT_M_S = 0.05        # auto: no hold against a drift below this [m/s]
 __all__ = ['STATION_METHODS', 'LEG_KINDS', 'HelmParams', 'PlanLeg', 'HeadingPid',
            'HelmStepper', 'wrap_angle', 'los_course', 'circle_course', 'station_code_name']
 
@@ -106,15 +111,16 @@ class HelmParams:
     heading_kd_s: float = 4.0                   # rudder per yaw rate [rad / (rad/s)]
     lookahead_m: float = 25.0                   # LOS lookahead Delta (5 L: a slow vessel)
     acceptance_radius_m: float = 5.0            # a waypoint is reached inside it
-    station_radius_m: float = 40.0              # station keeping: circle / hold radius (> 1.5
-                                                # turning circles: 22 m at full rudder, 5 m)
+    station_radius_m: float = 40.0              # station keeping: circle / hold radius (the
+                                                # 5 m vessel turns on 22 m at full rudder)
     station_method: str = 'circle'              # circle | hold | auto
     drift_correction: bool = True               # LOS steers the course over ground
     course_filter_s: float = 20.0               # low-pass of the current and the speed
     max_crab_deg: float = 30.0                  # largest crab angle the correction applies
     hold_kp_m_s_per_m: float = 0.02             # hold: speed setpoint per m upwave offset
     hold_max_speed_m_s: float = 1.0             # hold: largest speed setpoint
-    auto_min_drift_m_s: float = 0.2             # auto: hold from this current against waves
+    auto_min_drift_ratio: float = 0.8           # auto: hold from this current against the
+                                                # waves per speed through the water
     auto_patience_s: float = 120.0              # auto: outside the radius this long -> circle
     waves_from_yaw_rad: float = math.pi         # ENU yaw the waves come from (the config's)
     command_timeout_s: float | None = None      # watchdog (None: outside commands stay)
@@ -126,7 +132,7 @@ class HelmParams:
                     'hold_max_speed_m_s', 'auto_patience_s'):
             _positive(key, getattr(self, key))
         for key in ('heading_kp_rad_per_rad', 'heading_ki_per_s', 'heading_kd_s',
-                    'hold_kp_m_s_per_m', 'auto_min_drift_m_s'):
+                    'hold_kp_m_s_per_m', 'auto_min_drift_ratio'):
             _positive(key, getattr(self, key), allow_zero=True)
         if not (is_number(self.max_crab_deg, finite=True) and 0.0 <= self.max_crab_deg < 90.0):
             raise TwinConfigError(f'helm.max_crab_deg must be in [0, 90), got '
@@ -595,8 +601,9 @@ class HelmStepper:
         st.inside_steps += 1
         if st.method == 'auto' and not st.decided:
             st.decided = True
-            st.steering = 'hold' if self._drift_against(target) >= p.auto_min_drift_m_s \
-                else 'circle'
+            drift = self._drift_against(target)
+            st.steering = 'hold' if drift >= max(p.auto_min_drift_ratio * self._speed,
+                                                 MIN_DRIFT_M_S) else 'circle'
             self.station_log.append((self._key_leg(), self._n, st.steering))
         elif st.method != 'auto' and not st.decided:
             st.decided, st.steering = True, st.method

@@ -108,7 +108,7 @@ SCHEMA: dict[str, Any] = {
              'heading_kd_s': float, 'lookahead_m': float, 'acceptance_radius_m': float,
              'station_radius_m': float, 'station_method': str, 'drift_correction': bool,
              'course_filter_s': float, 'max_crab_deg': float, 'hold_kp_m_s_per_m': float,
-             'hold_max_speed_m_s': float, 'auto_min_drift_m_s': float,
+             'hold_max_speed_m_s': float, 'auto_min_drift_ratio': float,
              'auto_patience_s': float},
     'simulation': {'duration_s': float, 'dt_s': float, 'settle_s': float},
     # horizontal plane (core/maneuvering.py, core/lifting_surface.py; sim/model.py
@@ -225,7 +225,7 @@ BOUNDS: dict[str, Range] = {
     'helm.course_filter_s': _POS, 'helm.max_crab_deg': Range(0.0, 90.0, hi_open=True),
     'helm.hold_kp_m_s_per_m': Range(0.0, 10.0), 'helm.hold_max_speed_m_s': Range(0.0, 20.0,
                                                                                   lo_open=True),
-    'helm.auto_min_drift_m_s': Range(0.0, 20.0), 'helm.auto_patience_s': _POS,
+    'helm.auto_min_drift_ratio': Range(0.0, 10.0), 'helm.auto_patience_s': _POS,
     'simulation.duration_s': _POS, 'simulation.settle_s': _NONNEG,
     'rudder.x_m': Range(-1.0e3, 1.0e3), 'rudder.depth_m': _POS, 'rudder.chord_m': _POS,
     'rudder.span_m': _POS, 'rudder.stall_angle_deg': _ANGLE,
