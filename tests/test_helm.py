@@ -309,6 +309,26 @@ def test_bad_outside_commands_raise_and_change_nothing(kwargs, match):
 
 # -- configuration ----------------------------------------------------------------------------
 
+def test_the_controller_follows_the_helm_and_returns_to_its_own_command():
+    """A finite helm rudder is the command; NaN (the helm does not steer) gives the controller's
+    own command back. A helm speed setpoint runs the speed hold in hybrid mode while it lasts."""
+    from wavefoil_twin.core.control import ControlParams, ControlStepper
+    control = ControlStepper(ControlParams(rudder_angle_rad=0.05, follow_helm=True))
+    nan = math.nan
+
+    def step(rudder, speed):
+        return control.step(0.0, 0.1, {HULL.surge_speed_m_s: 0.4, HELM.rudder_angle_rad: rudder,
+                                       HELM.speed_setpoint_m_s: speed})
+    assert step(0.3, nan)[CONTROL.rudder_angle_rad] == 0.3
+    out = step(nan, nan)
+    assert out[CONTROL.rudder_angle_rad] == 0.05 and out[CONTROL.mode] == 0.0
+    out = step(nan, 0.45)
+    assert out[CONTROL.mode] == 2.0 and out[CONTROL.speed_setpoint_m_s] == 0.45
+    assert control.mode_timeline[-1] == (0.1, 'hybrid')
+    out = step(nan, nan)
+    assert out[CONTROL.mode] == 0.0 and math.isnan(out[CONTROL.speed_setpoint_m_s])
+
+
 def test_a_helm_section_builds_a_helm_the_controller_follows():
     steppers = {s.name: s for s in build_steppers(load_config(
         'config/autonaut5m.yaml', ['helm.lookahead_m=40', 'control.command_timeout_s=5']))}

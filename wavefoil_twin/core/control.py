@@ -20,10 +20,10 @@ The controller also carries the helm: the rudder angle commanded (``rudder_angle
 config's ``rudder.angle_deg`` or an autopilot's command), which the hull's rudder follows at its
 rate limit (core/maneuvering.py). When a helm runs (core/helm.py, ``follow_helm``) the
 controller takes its outputs as inputs: a finite ``helm.rudder_angle_rad`` is the rudder
-command (NaN: the helm does not steer, the controller's own command stands), and a finite
-``helm.speed_setpoint_m_s`` (station keeping by ``hold``) is the speed to hold, in hybrid mode
-for as long as the helm asks it (the heave lock ramps as on any mode change); NaN returns to
-the controller's own mode and command.
+command (NaN: the helm does not steer, and the controller's own command is in force again),
+and a finite ``helm.speed_setpoint_m_s`` (station keeping by ``hold``) is the speed to hold,
+in hybrid mode for as long as the helm asks it (the heave lock ramps as on any mode change);
+NaN returns to the controller's own mode and command.
 
 Mode changes are smooth: the heave lock ramps between 0 and 1 over ``transition_s`` and the
 damping command is rate limited, so no force jumps into the foils' integration.
@@ -127,6 +127,7 @@ class ControlStepper:
         self.speed_setpoint = params.speed_setpoint_m_s
         self.rudder = params.rudder_angle_rad
         self._helm_speed: float | None = None       # the helm's speed setpoint in force
+        self._helm_rudder: float | None = None      # the helm's rudder command in force
         if params.follow_helm:
             self.input_signals = ControlStepper.input_signals + (HELM.rudder_angle_rad,
                                                                   HELM.speed_setpoint_m_s)
@@ -181,7 +182,8 @@ class ControlStepper:
                 CONTROL.pto_damping_n_s_m: self.damping if hybrid else math.nan,
                 CONTROL.speed_setpoint_m_s: setpoint if hybrid and setpoint is not None
                 else math.nan,
-                CONTROL.rudder_angle_rad: self.rudder}
+                CONTROL.rudder_angle_rad: self.rudder if self._helm_rudder is None
+                else self._helm_rudder}
 
     def initial_outputs(self) -> dict[str, float]:
         return self._outputs()
@@ -189,8 +191,8 @@ class ControlStepper:
     def _follow_helm(self, inputs) -> None:
         """Take the helm's rudder and speed setpoint of the last step (module docstring)."""
         rudder = inputs[HELM.rudder_angle_rad]
-        if rudder == rudder:
-            self.rudder = min(max(rudder, -MAX_RUDDER_RAD), MAX_RUDDER_RAD)
+        self._helm_rudder = (min(max(rudder, -MAX_RUDDER_RAD), MAX_RUDDER_RAD)
+                             if rudder == rudder else None)
         speed = inputs[HELM.speed_setpoint_m_s]
         helm_speed = max(speed, 0.0) if speed == speed else None
         if (helm_speed is None) != (self._helm_speed is None):
