@@ -44,7 +44,16 @@ Three layers, each a small piece, driven by ``HelmStepper`` (stepper 'helm'):
 
 Outside commands (``HelmStepper.command``: heading, rudder override, goal, station method)
 take precedence over the plan while fresh; after ``command_timeout_s`` without one the helm
-returns to the plan and counts a fallback.
+returns to the plan and counts a fallback. A goal is sailed to by the LOS law from where the
+vessel was when it came, and station is kept at it (``station_method``, or the command's); a
+station command alone keeps station where the vessel is. While outside commands steer, the plan's
+legs keep their time (a leg still ends at its time limit) but do not arrive.
+
+The plan: ``PlanLeg`` entries in order. A timed leg ends after ``max_steps`` steps, exactly as
+a mission's schedule; a goto or route leg on arrival at its last waypoint, a station_keep leg
+after ``station_steps`` steps once first inside the station radius, any leg at ``max_steps``.
+``HELM.leg_index`` at step n is the leg in force from step n + 1, so every stepper that follows
+the mission switches at the same step; ``HelmStepper.leg_log`` records (leg, step, reason).
 """
 from __future__ import annotations
 
