@@ -485,8 +485,13 @@ def build_helm(cfg: Mapping, plan: Sequence[PlanLeg] = (), dt_s: float | None = 
 
 
 def set_rudder_command(steppers: Sequence[Stepper], angle_rad: float) -> None:
-    """Command the rudder angle [rad, + turns to port] through the run's controller (the hull's
-    rudder follows at its rate limit from the next step), as an autopilot's command does."""
+    """Command the rudder angle [rad, + turns to port] as an autopilot's control/rudder_angle
+    does: through the helm when one runs (an override of its steering), else through the
+    run's controller (the hull's rudder follows at its rate limit from the next step)."""
+    helm = next((s for s in steppers if isinstance(s, HelmStepper)), None)
+    if helm is not None:
+        helm.command(rudder_angle_rad=angle_rad)
+        return
     next(s for s in steppers if isinstance(s, ControlStepper)).command(rudder_angle_rad=angle_rad)
 
 
