@@ -280,6 +280,14 @@ def test_outside_commands_take_precedence_until_the_watchdog_falls_back():
     out = helm.step(2.1, 0.1, inputs(north=10.0))
     assert out[HELM.distance_to_target_m] == pytest.approx(math.hypot(100.0, 10.0))
     assert out[HELM.outside_command] == 1.0
+    assert out[HELM.cross_track_m] == 0.0                  # the track starts where it came
+    helm.command(goal_m=(100.0, 0.0))                      # repeated: the same track
+    out = helm.step(2.2, 0.1, inputs(east=10.0, north=12.0))
+    assert out[HELM.cross_track_m] == pytest.approx(300.0 / math.hypot(100.0, 10.0))
+    helm.command(station_method='circle')                  # at the goal
+    helm.command(station_method='circle')
+    helm.step(2.3, 0.1, inputs(east=20.0))
+    assert helm.outside.station_point_m == (100.0, 0.0)
 
 
 def test_goal_fix_is_the_same_goal_as_its_odom_point():

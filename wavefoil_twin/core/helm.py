@@ -327,7 +327,6 @@ class _Station:
     inside_steps: int = 0
     outside_steps: int = 0               # auto: consecutive steps outside while holding
     decided: bool = False                # auto: picked at the first step inside
-    log: list = field(default_factory=list)
 
 
 class HelmStepper:
@@ -381,7 +380,6 @@ class HelmStepper:
         self._speed = 0.0                            # low-passed surge speed [m/s]
         self._sway = 0.0                             # low-passed sway speed [m/s]
         self._rate_ref = 0.0                         # yaw rate the guidance asks [rad/s]
-        self._outputs = self._initial()
 
     # -- outside commands ---------------------------------------------------------------
     def command(self, *, heading_rad: float | None = None,
@@ -437,12 +435,18 @@ class HelmStepper:
         if 'heading_rad' in new:
             o.heading_rad, o.rudder_angle_rad = wrap_angle(new['heading_rad']), None
             o.goal_m = o.station_method = None
+        # an autopilot may repeat its commands every step: the same goal keeps its track, the
+        # same station its point ('here' is where the vessel was when the station began)
         if 'goal_m' in new:
-            o.goal_m, o.goal_from_m = new['goal_m'], pos
+            if new['goal_m'] != o.goal_m:
+                o.goal_m, o.goal_from_m = new['goal_m'], pos
+                if o.station_method is not None:
+                    o.station_point_m = o.goal_m
             o.heading_rad = o.rudder_angle_rad = None
         if 'station_method' in new:
+            if o.station_method is None:
+                o.station_point_m = o.goal_m if o.goal_m is not None else pos
             o.station_method = new['station_method']
-            o.station_point_m = o.goal_m if o.goal_m is not None else pos
             o.heading_rad = o.rudder_angle_rad = None
         o.since_steps = 0
 
@@ -518,7 +522,6 @@ class HelmStepper:
         self._advance_plan(outside is not None, out)
         out[HELM.leg_index] = float(self.leg)
         out[HELM.fallbacks] = float(self.fallbacks)
-        self._outputs = out
         return out
 
     def _filter(self, inputs, dt_s: float) -> None:
