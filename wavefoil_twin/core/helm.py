@@ -382,14 +382,21 @@ class HelmStepper:
         self._rate_ref = 0.0                         # yaw rate the guidance asks [rad/s]
 
     # -- outside commands ---------------------------------------------------------------
-    def command(self, *, heading_rad: float | None = None,
-                rudder_angle_rad: float | None = None,
-                goal_m: tuple[float, float] | None = None,
-                goal_fix_deg: tuple[float, float] | None = None,
-                station_method: str | None = None) -> None:
-        """Take outside commands; they apply from the next step. Invalid ones raise and change
-        nothing. A heading or goal replaces a rudder override and the other way round.
+    def command(self, **commands) -> None:
+        """Take outside commands (``checked_command``'s keywords); they apply from the next
+        step. Invalid ones raise and change nothing. A heading or goal replaces a rudder
+        override and the other way round."""
+        self._pending.update(self.checked_command(**commands))
 
+    def checked_command(self, *, heading_rad: float | None = None,
+                        rudder_angle_rad: float | None = None,
+                        goal_m: tuple[float, float] | None = None,
+                        goal_fix_deg: tuple[float, float] | None = None,
+                        station_method: str | None = None) -> dict:
+        """The outside commands given, checked (TwinConfigError naming the bad one) and in
+        the helm's units, as a dict; nothing changes.
+
+        ``heading_rad`` is an ENU yaw, ``rudder_angle_rad`` an override of the steering,
         ``goal_m`` is (east, north) in odom [m]; ``goal_fix_deg`` the same goal as WGS-84
         (latitude, longitude) [deg], converted about ``HelmParams.origin``.
         """
@@ -419,10 +426,9 @@ class HelmStepper:
                 raise TwinConfigError(f'goal command must be finite, got {shown(goal_m)}')
         if station_method is not None:
             _method('station keeping command', station_method)
-        new = {k: v for k, v in (('heading_rad', heading_rad),
-                                 ('rudder_angle_rad', rudder_angle_rad), ('goal_m', goal_m),
-                                 ('station_method', station_method)) if v is not None}
-        self._pending.update(new)
+        return {k: v for k, v in (('heading_rad', heading_rad),
+                                  ('rudder_angle_rad', rudder_angle_rad), ('goal_m', goal_m),
+                                  ('station_method', station_method)) if v is not None}
 
     def _apply_pending(self, pos: tuple[float, float]) -> None:
         if not self._pending:

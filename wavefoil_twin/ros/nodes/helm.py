@@ -31,6 +31,8 @@ GOAL_FRAMES = ('', 'odom')        # a goal point is in odom (an empty frame_id i
 class HelmNode(LockstepNode):
     """Lockstep node of the 'helm' stepper that takes steering commands between steps."""
 
+    takes_commands = True                # LockstepNode: commands held to the lockstep rule
+
     def __init__(self, **kwargs):
         super().__init__(STEPPER, **kwargs)
         self.accepted: list[tuple[str, object]] = []
@@ -55,14 +57,22 @@ class HelmNode(LockstepNode):
         self._command('goal_m', (msg.point.x, msg.point.y))
 
     def _command(self, key: str, value) -> None:
+        """Check a command now (a rejection is logged at once); apply it from the step the
+        lockstep rule gives (LockstepNode.take_command where the node has it, else the next)."""
         try:
-            self.stepper.command(**{key: value})
+            commands = self.stepper.checked_command(**{key: value})
         except (TwinConfigError, TypeError, ValueError) as exc:
             self._reject(key, value, str(exc))
             return
         self.accepted.append((key, value))
-        t_s = max(self.core.n, 0) * self.core.dt_s
-        self.get_logger().info(f'{key}={value!r} from step {self.core.n + 1} (t={t_s:.3f} s)')
+        take = getattr(self, 'take_command', None)
+        if take is None:
+            self.stepper.command(**commands)
+            step = self.core.n + 1
+        else:
+            step = take(lambda _: self.stepper.command(**commands))
+        t_s = (step - 1) * self.core.dt_s
+        self.get_logger().info(f'{key}={value!r} from step {step} (t={t_s:.3f} s)')
 
     def _reject(self, key: str, value, reason: str) -> None:
         self.rejected.append((key, value, reason))
