@@ -99,6 +99,27 @@ simulation:
   dt_s: 0.01                       # macro step (thesis 3.3.3)
   settle_s: 30.0                   # averages start here (see README, "convergence")
 
+# Navigation sensors of the node graph (core/navigation.py; topics odom, imu/data, gps/fix and
+# /tf in bags). The engine does not run them. A rate must divide the step rate 1/dt; null takes
+# the nominal rate (odom 10, imu 50, gps 1 Hz) rounded down to a divisor of it.
+navigation:
+  enabled: true                    # false: no navigation node, no odom/imu/gps topics
+  odom_rate_hz: null               # nav_msgs/Odometry on odom [Hz]
+  imu_rate_hz: null                # sensor_msgs/Imu on imu/data [Hz]
+  gps_rate_hz: null                # sensor_msgs/NavSatFix on gps/fix [Hz]
+  origin_latitude_deg: 50.70       # WGS-84 latitude of the odom origin (the start point)
+  origin_longitude_deg: -0.80      # WGS-84 longitude, + east
+  origin_altitude_m: 0.0           # ellipsoidal height of the calm waterline there [m]
+  seed: 0                          # noise seed (each sample: seed, step index, sensor)
+  noise:                           # white Gaussian noise, standard deviations (0: exact)
+    position_m: 0.0                # odom pose x, y, z [m]
+    orientation_rad: 0.0           # odom and imu roll, pitch, yaw [rad]
+    linear_velocity_m_s: 0.0       # odom twist linear [m/s]
+    angular_velocity_rad_s: 0.0    # odom twist angular and imu angular velocity [rad/s]
+    linear_acceleration_m_s2: 0.0  # imu specific force [m/s^2]
+    gps_horizontal_m: 0.0          # gps east and north [m]
+    gps_vertical_m: 0.0            # gps up [m]
+
 # Horizontal plane (sway/yaw; core/maneuvering.py). FLEUR had a remote-controlled rudder
 # forward of the aft foil (thesis Fig. 4.2, free-running tests) whose size the thesis does not
 # give, so this file has none (no section: no rudder). The keys, at model scale like the hull:

@@ -54,13 +54,18 @@ class _Builder:
         self.offset += len(data)
 
     def u32(self, value: int) -> None:
-        self._align(4)
-        self.const(_U32.pack(value))
+        self.scalar('I', value)
 
     def string(self, text: str) -> None:
         data = text.encode() + b'\x00'
         self.u32(len(data))
         self.const(data)
+
+    def scalar(self, fmt: str, value: int) -> None:
+        """A constant integer field ('b' int8, 'B' uint8, 'H' uint16, 'I' uint32), aligned."""
+        size = struct.calcsize(fmt)
+        self._align(size)
+        self.const(struct.pack('<' + fmt, value))
 
     def float64s(self, n: int) -> None:
         if n:
@@ -164,6 +169,45 @@ def joint_state_encoder(frame_id: str, names: Sequence[str], n_position: int,
     for n in (n_position, n_velocity, n_effort):
         b.u32(n)
         b.float64s(n)
+    return b.build()
+
+
+# navigation messages (ros/topics.py NAV_TOPICS): float64 slots after the strings, in order
+ODOMETRY = 'nav_msgs/msg/Odometry'
+IMU = 'sensor_msgs/msg/Imu'
+NAV_SAT_FIX = 'sensor_msgs/msg/NavSatFix'
+NAV_SLOTS = {
+    ODOMETRY: (*(f'pose.pose.position.{c}' for c in 'xyz'),
+               *(f'pose.pose.orientation.{c}' for c in 'xyzw'),
+               *(f'pose.covariance.{i}' for i in range(36)),
+               *(f'twist.twist.{a}.{c}' for a in ('linear', 'angular') for c in 'xyz'),
+               *(f'twist.covariance.{i}' for i in range(36))),
+    IMU: (*(f'orientation.{c}' for c in 'xyzw'),
+          *(f'orientation_covariance.{i}' for i in range(9)),
+          *(f'angular_velocity.{c}' for c in 'xyz'),
+          *(f'angular_velocity_covariance.{i}' for i in range(9)),
+          *(f'linear_acceleration.{c}' for c in 'xyz'),
+          *(f'linear_acceleration_covariance.{i}' for i in range(9))),
+    NAV_SAT_FIX: ('latitude', 'longitude', 'altitude',
+                  *(f'position_covariance.{i}' for i in range(9))),
+}
+# sensor_msgs/NavSatStatus and NavSatFix constants
+STATUS_FIX, SERVICE_GPS, COVARIANCE_TYPE_DIAGONAL_KNOWN = 0, 1, 2
+
+
+def navigation_encoder(type_name: str, frame_id: str, child_frame_id: str = '') -> Encoder:
+    """Encoder for one of the NAV_SLOTS messages: values are its float64 slots in order
+    (NavSatFix: status STATUS_FIX, service GPS, covariance type DIAGONAL_KNOWN)."""
+    b = _Builder()
+    b.string(frame_id)
+    if type_name == ODOMETRY:
+        b.string(child_frame_id)
+    if type_name == NAV_SAT_FIX:
+        b.scalar('b', STATUS_FIX)
+        b.scalar('H', SERVICE_GPS)
+    b.float64s(len(NAV_SLOTS[type_name]))
+    if type_name == NAV_SAT_FIX:
+        b.scalar('B', COVARIANCE_TYPE_DIAGONAL_KNOWN)
     return b.build()
 
 

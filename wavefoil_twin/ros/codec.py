@@ -3,9 +3,10 @@ from __future__ import annotations
 
 from typing import Mapping
 
+from wavefoil_twin.core import navigation as nav
 from wavefoil_twin.core.signals import HULL
 from wavefoil_twin.ros import cdr
-from wavefoil_twin.ros.topics import POSE, TopicSpec, pose_quaternion
+from wavefoil_twin.ros.topics import POSE, NavTopic, TopicSpec, pose_quaternion
 
 _ORIENTATION = [cdr.GEOMETRY_SLOTS[POSE].index(f'pose.orientation.{c}') for c in 'xyzw']
 
@@ -75,3 +76,51 @@ class TopicCodec:
             raise ValueError(f'{self.spec.name}: {len(values)} values, expected '
                              f'{len(self._defaults)}')
         return stamp, {name: values[i] for i, name in zip(self._index, self.signals)}
+
+
+class NavigationCodec:
+    """A navigation topic's messages from the sensor model's samples (core/navigation.py).
+
+    ``encode(stamp_ns, step, signals)``: the sensor's sample of the hull signals of ``step``
+    with the model's constant covariances; ``decode(data)``: (stamp_ns, float64 slots in
+    cdr.NAV_SLOTS order).
+    """
+
+    def __init__(self, topic: NavTopic, model: nav.SensorModel):
+        self.topic = topic
+        self.model = model
+        self._encoder = cdr.navigation_encoder(topic.type_name, topic.frame, topic.child_frame)
+        self._n = self._encoder.n_values
+        self._match = self._encoder.matcher(range(self._n))
+        self._values = getattr(self, f'_{topic.sensor}')
+        if topic.sensor == 'odom':
+            self._covariance = model.odometry_covariance()
+        elif topic.sensor == 'imu':
+            self._covariance = model.imu_covariance()
+        else:
+            self._covariance = model.fix_covariance()
+
+    def encode(self, stamp_ns: int, step: int, signals: Mapping[str, float]) -> bytes:
+        return self._encoder.encode(stamp_ns, self._values(step, signals))
+
+    def decode(self, data) -> tuple[int, tuple[float, ...]]:
+        exact = self._match(data)
+        if exact is None:
+            raise ValueError(f'{self.topic.name}: not the layout this run writes')
+        return exact
+
+    def _odom(self, step: int, signals: Mapping[str, float]) -> list[float]:
+        o = self.model.odometry(step, signals)
+        pose, twist = self._covariance
+        return [*o.position_m, *nav.quaternion_xyzw(*o.euler_rad), *pose, *o.linear_m_s,
+                *o.angular_rad_s, *twist]
+
+    def _imu(self, step: int, signals: Mapping[str, float]) -> list[float]:
+        m = self.model.imu(step, signals)
+        orientation, rates, accel = self._covariance
+        return [*nav.quaternion_xyzw(*m.euler_rad), *orientation, *m.angular_rad_s, *rates,
+                *m.specific_force_m_s2, *accel]
+
+    def _gps(self, step: int, signals: Mapping[str, float]) -> list[float]:
+        f = self.model.fix(step, signals)
+        return [f.latitude_deg, f.longitude_deg, f.altitude_m, *self._covariance]

@@ -15,11 +15,11 @@ prefix) and whose `position` holds their values (velocity and effort empty).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
 from wavefoil_twin.core.control import MODES
+from wavefoil_twin.core.navigation import quaternion_xyzw
 from wavefoil_twin.core.signals import (
     CONTROL,
     HULL,
@@ -29,6 +29,7 @@ from wavefoil_twin.core.signals import (
     pto_signals,
 )
 from wavefoil_twin.errors import TwinConfigError
+from wavefoil_twin.ros.cdr import IMU, NAV_SAT_FIX, ODOMETRY
 
 POSE = 'geometry_msgs/msg/PoseStamped'
 TWIST = 'geometry_msgs/msg/TwistStamped'
@@ -321,6 +322,72 @@ EXTRA_TOPICS: tuple[ExtraTopic, ...] = (
                recorded=False),
 )
 
+# -- navigation output (core/navigation.py, ros/nodes/navigation.py) --------------------------
+# Not per-step signals of the engine: the navigation node makes them from the hull's topics at
+# the rates of the config's `navigation` section, so they stay out of build_topics.
+TF_MESSAGE = 'tf2_msgs/msg/TFMessage'
+ODOM_TOPIC, IMU_TOPIC, GPS_TOPIC = 'odom', 'imu/data', 'gps/fix'
+TF_TOPIC = '/tf'                      # absolute, as tf2 listens
+NAVIGATION_NODE = 'navigation'
+ODOM_FRAME, BASE_FRAME = 'odom', 'base_link'
+
+
+@dataclass(frozen=True)
+class NavTopic:
+    """A navigation topic: its sensor ('odom' | 'imu' | 'gps': the rate key), header frame,
+    child frame (Odometry) and the documented fields (slot, unit, meaning)."""
+
+    name: str
+    type_name: str
+    sensor: str
+    frame: str
+    child_frame: str
+    fields: tuple[tuple[str, str, str], ...]
+    description: str
+    qos: str = 'LOCKSTEP'
+
+
+NAV_TOPICS: tuple[NavTopic, ...] = (
+    NavTopic(ODOM_TOPIC, ODOMETRY, 'odom', ODOM_FRAME, BASE_FRAME, (
+        ('pose.pose.position', 'm', 'LCG over ground in odom (ENU from the start point): x = '
+         'hull.east_m, y = hull.north_m, z = hull.heave_m'),
+        ('pose.pose.orientation', '1', 'quaternion of R = Rz(yaw) Ry(pitch), roll 0; pitch = '
+         'hull.pitch_rad (bow down +, the thesis sign, which is REP-103\'s about +y), yaw = '
+         'hull.yaw_rad (0 = east, counter-clockwise +)'),
+        ('pose.covariance', 'm^2, rad^2', 'diagonal (x, y, z, roll, pitch, yaw) of the '
+         'configured noise variances; 0 = exact (simulated truth)'),
+        ('twist.twist.linear', 'm/s', 'velocity over ground in base_link (surge, sway, heave '
+         'rate with no current and no pitch)'),
+        ('twist.twist.angular', 'rad/s', 'body rates in base_link: (-r sin pitch, pitch rate, '
+         'r cos pitch), r = hull.yaw_rate_rad_s'),
+        ('twist.covariance', '(m/s)^2, (rad/s)^2', 'diagonal of the noise variances; 0 = '
+         'exact')),
+        'Odometry of the hull (REP-105: frame odom, child base_link).'),
+    NavTopic(IMU_TOPIC, IMU, 'imu', BASE_FRAME, '', (
+        ('orientation', '1', 'ENU orientation of base_link (yaw 0 = east), as in odom'),
+        ('angular_velocity', 'rad/s', 'body-frame rates, as odom\'s twist.angular'),
+        ('linear_acceleration', 'm/s^2', 'specific force in the body frame, R^T (a - g): '
+         '(0, 0, +g) at rest; a = (surge accel - v r, sway accel + u r, heave accel) in the '
+         'heading frame'),
+        ('*_covariance', 'rad^2, (rad/s)^2, (m/s^2)^2', 'diagonals of the noise variances; 0 '
+         '= exact')),
+        'IMU at the LCG.'),
+    NavTopic(GPS_TOPIC, NAV_SAT_FIX, 'gps', BASE_FRAME, '', (
+        ('latitude, longitude', 'deg', 'WGS-84 position of the LCG (core/geodesy.py, from '
+         'navigation.origin_latitude_deg / origin_longitude_deg)'),
+        ('altitude', 'm', 'ellipsoidal height: navigation.origin_altitude_m + heave'),
+        ('status', '1', 'status STATUS_FIX (0), service SERVICE_GPS (1)'),
+        ('position_covariance', 'm^2', 'ENU diagonal of the noise variances, '
+         'COVARIANCE_TYPE_DIAGONAL_KNOWN; 0 = exact')),
+        'GPS fix of the LCG.'),
+)
+
+
+def nav_topic(sensor: str) -> NavTopic:
+    """The navigation topic of a sensor ('odom', 'imu', 'gps')."""
+    return next(t for t in NAV_TOPICS if t.sensor == sensor)
+
+
 NODE_NAMES = {'wave': 'wave_source', 'hull': 'hull_dynamics', 'control': 'mode_controller'}
 
 
@@ -382,10 +449,8 @@ def build_topics(steppers: Sequence, templates: Iterable[Template] = TEMPLATES
 
 def pose_quaternion(pitch_rad: float, yaw_rad: float = 0.0) -> tuple[float, float, float, float]:
     """(x, y, z, w) of yaw about +z then pitch about the new +y, roll 0 (display only, never
-    read back)."""
-    sp, cp = math.sin(0.5 * pitch_rad), math.cos(0.5 * pitch_rad)
-    sy, cy = math.sin(0.5 * yaw_rad), math.cos(0.5 * yaw_rad)
-    return -sp * sy, sp * cy, cp * sy, cp * cy
+    read back; core/navigation.py quaternion_xyzw)."""
+    return quaternion_xyzw(0.0, pitch_rad, yaw_rad)
 
 
 if __name__ == '__main__':  # pragma: no cover - doc generation entry point

@@ -109,6 +109,16 @@ SCHEMA: dict[str, Any] = {
                'max_rate_deg_s': float, 'angle_deg': float},
     'maneuvering': {'cross_flow_drag_coefficient': float, 'strut_chord_m': float,
                     'linear_derivatives': str},
+    # navigation sensors (core/navigation.py, ros/nodes/navigation.py): rates [Hz], null =
+    # the nominal rate rounded down to a divisor of the step rate
+    'navigation': {'enabled': bool, 'odom_rate_hz': Nullable(float),
+                   'imu_rate_hz': Nullable(float), 'gps_rate_hz': Nullable(float),
+                   'origin_latitude_deg': float, 'origin_longitude_deg': float,
+                   'origin_altitude_m': float, 'seed': int,
+                   'noise': {'position_m': float, 'orientation_rad': float,
+                             'linear_velocity_m_s': float, 'angular_velocity_rad_s': float,
+                             'linear_acceleration_m_s2': float, 'gps_horizontal_m': float,
+                             'gps_vertical_m': float}},
 }
 FOIL_ENTRY_KEYS = {'x_m': float, **SCHEMA['foil']}
 MAX_STABLE_DT_S = 0.05      # thesis 3.3.3: errors grow quickly beyond 0.05 s
@@ -218,6 +228,13 @@ BOUNDS: dict[str, Range] = {
     'rudder.angle_deg': Range(-90.0, 90.0, lo_open=True, hi_open=True),
     'maneuvering.cross_flow_drag_coefficient': Range(0.0, 3.0),
     'maneuvering.strut_chord_m': _POS,
+    **{f'navigation.{k}_rate_hz': Range(0.0, 1.0e3, lo_open=True) for k in ('odom', 'imu', 'gps')},
+    'navigation.origin_latitude_deg': Range(-89.9, 89.9),
+    'navigation.origin_longitude_deg': Range(-180.0, 180.0),
+    'navigation.origin_altitude_m': Range(-1.0e4, 1.0e4), 'navigation.seed': Range(0, SEED_MAX),
+    **{f'navigation.noise.{k}': Range(0.0, 1.0e3) for k in (
+        'position_m', 'orientation_rad', 'linear_velocity_m_s', 'angular_velocity_rad_s',
+        'linear_acceleration_m_s2', 'gps_horizontal_m', 'gps_vertical_m')},
 }
 SEA_TYPES = ('regular', 'jonswap', 'pierson_moskowitz')
 # the allowed values of every text key that names a choice
@@ -294,6 +311,7 @@ def check_config(cfg: Mapping) -> None:
     check_keys(cfg, SCHEMA, '')
     check_required(cfg)
     check_dt(cfg)
+    check_navigation(cfg)
 
 
 def apply_override(cfg: dict, item: str) -> None:
@@ -612,6 +630,17 @@ def check_dt(cfg: Mapping) -> None:
     """``check_run_settings`` on the ``simulation`` section of a config."""
     sim = cfg.get('simulation') or {}
     check_run_settings(dt_s=sim.get('dt_s', DEFAULT_DT_S), duration_s=sim.get('duration_s'))
+
+
+def check_navigation(cfg: Mapping, dt_s: float | None = None) -> None:
+    """The navigation rates divide the step rate 1/dt (``dt_s``: the run's, default the
+    config's)."""
+    from wavefoil_twin.core.navigation import navigation_params, periods
+    if dt_s is None:
+        dt_s = (cfg.get('simulation') or {}).get('dt_s', DEFAULT_DT_S)
+    params = navigation_params(cfg)
+    if params is not None:
+        periods(params, dt_s)
 
 
 def section(cfg: Mapping, name: str) -> dict:
