@@ -5,7 +5,7 @@ from setuptools import find_packages, setup
 package_name = 'wavefoil_twin'
 
 NODES = ['sim_clock', 'wave_source', 'hull_dynamics', 'foil', 'pto_generator',
-         'mode_controller', 'recorder', 'replay']
+         'mode_controller', 'recorder', 'replay', 'navigation']
 
 setup(
     name=package_name,

@@ -38,6 +38,7 @@ def generate_launch_description():
         node('pto_generator', 'pto_fwd', pto_id='fwd'),
         node('pto_generator', 'pto_aft', pto_id='aft'),
         node('mode_controller', 'mode_controller'),
+        node('navigation', 'navigation'),
         node('recorder', 'recorder', bag_dir=LaunchConfiguration('bag_dir')),
         node('sim_clock', 'sim_clock', duration_s=LaunchConfiguration('duration_s')),
     ])

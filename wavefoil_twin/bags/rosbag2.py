@@ -144,9 +144,9 @@ class BagWriter:
         if spec.name in self._specs:
             raise ValueError(f'topic {spec.name!r} was already added')
         cls = _message_class(spec.type_name)
-        if cls is None or spec.type_name not in _typestore().fielddefs:
+        if spec.type_name not in _typestore().fielddefs:
             raise ValueError(f'topic {spec.name!r}: message type {spec.type_name!r} does not '
-                             'resolve (needs its rclpy package and the ROS2_JAZZY typestore)')
+                             'resolve (not in the ROS2_JAZZY typestore)')
         self._specs[spec.name] = spec
         self._classes[spec.name] = cls
         if self._writer is not None:
@@ -205,6 +205,9 @@ class BagWriter:
 
     def write(self, topic: str, stamp_ns: int, message) -> None:
         """Serialize an rclpy message of the topic's type and write it at SIM time stamp_ns."""
+        if topic in self._classes and self._classes[topic] is None:
+            raise TypeError(f'{topic}: {self._specs[topic].type_name} has no rclpy package '
+                            'here; write its CDR bytes with write_serialized')
         cls = self._classes.get(topic)
         if cls is not None and type(message) is not cls:
             raise TypeError(f'{topic}: expected {self._specs[topic].type_name}, '
@@ -283,14 +286,24 @@ def read_messages(path, topics: Iterable[str] | None = None) -> Iterator[tuple[s
             raise ValueError(f'{path}: no topics {sorted(missing)}; '
                              f'have {sorted(c.topic for c in reader.connections)}')
         connections = [c for c in reader.connections if wanted is None or c.topic in wanted]
-        classes = {}
+        decoders = {}
         for c in connections:
-            if (cls := _message_class(c.msgtype)) is None:
+            decoders[c.id] = _decoder(c.msgtype)
+            if decoders[c.id] is None:
                 raise ValueError(f'{path}: topic {c.topic!r} has unknown type {c.msgtype!r}')
-            classes[c.id] = cls
         if connections:
             for c, stamp_ns, data in reader.messages(connections):
-                yield c.topic, stamp_ns, deserialize_message(data, classes[c.id])
+                yield c.topic, stamp_ns, decoders[c.id](data)
+
+
+def _decoder(type_name: str) -> Callable[[bytes], object] | None:
+    """bytes -> message: rclpy's class where its package is installed, else the rosbags
+    typestore's (e.g. tf2_msgs/TFMessage), else None."""
+    if (cls := _message_class(type_name)) is not None:
+        return lambda data: deserialize_message(data, cls)
+    if type_name in _typestore().fielddefs:
+        return lambda data: _typestore().deserialize_cdr(data, type_name)
+    return None
 
 
 def _flatten(value, name: str = '', key: tuple = ()) -> Iterator[tuple[tuple, str, object]]:
@@ -298,8 +311,12 @@ def _flatten(value, name: str = '', key: tuple = ()) -> Iterator[tuple[tuple, st
     cls = type(value)
     if cls.__module__.startswith('builtin_interfaces') and cls.__name__ in ('Time', 'Duration'):
         yield key, f'{name}_s', (value.sec * 10**9 + value.nanosec) / 1e9
-    elif hasattr(value, 'get_fields_and_field_types'):
-        for i, field in enumerate(value.get_fields_and_field_types()):
+    elif cls.__name__ in ('builtin_interfaces__msg__Time', 'builtin_interfaces__msg__Duration'):
+        yield key, f'{name}_s', (value.sec * 10**9 + value.nanosec) / 1e9   # rosbags' types
+    elif hasattr(value, 'get_fields_and_field_types') or hasattr(value, '__dataclass_fields__'):
+        names = (value.get_fields_and_field_types() if hasattr(value, 'get_fields_and_field_types')
+                 else [f for f in value.__dataclass_fields__ if f != '__msgtype__'])
+        for i, field in enumerate(names):
             yield from _flatten(getattr(value, field), f'{name}.{field}' if name else field,
                                 key + (i,))
     elif not isinstance(value, (str, bytes)) and hasattr(value, '__len__'):

@@ -12,6 +12,7 @@ from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 
 from wavefoil_twin.ros.graph.domain import LOCAL_DISCOVERY
+from wavefoil_twin.ros.nodes import navigation
 from wavefoil_twin.ros.nodes.factory import make_node
 from wavefoil_twin.ros.nodes.recorder import RecorderNode
 from wavefoil_twin.ros.nodes.runner import events_executor
@@ -31,6 +32,9 @@ def _make_nodes(steppers: Sequence, context, common: dict, node_params: dict | N
         own = (node_params or {}).get(node_name(s.name))
         nodes.append(make_node(s.name, context=context, steppers=None if own else steppers,
                                parameter_overrides=_params({**common, **(own or {})})))
+    if navigation.common_plan(steppers, common) is not None:
+        nodes.append(navigation.NavigationNode(context=context, steppers=steppers,
+                                               parameter_overrides=_params(common)))
     return nodes
 
 

@@ -12,6 +12,7 @@ import yaml
 
 from wavefoil_twin.ros.graph.domain import graph_env
 from wavefoil_twin.ros.graph.supervisor import spawn, stop_all, tail
+from wavefoil_twin.ros.nodes import navigation
 from wavefoil_twin.ros.nodes.factory import executable
 from wavefoil_twin.ros.nodes.runner import CaughtSignals
 from wavefoil_twin.ros.topics import node_name
@@ -53,6 +54,8 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
     for s in steppers:
         module, extra = executable(s.name)
         plan.append((node_name(s.name), module, extra))
+    if navigation.common_plan(steppers, common) is not None:
+        plan.append((navigation.NAVIGATION_NODE, 'navigation', {}))
     if bag_dir is not None:
         plan.append(('recorder', 'recorder', {'bag_dir': str(bag_dir)}))
     plan.append(('sim_clock', 'sim_clock', {**clock, 'wait_for_recorder': bag_dir is not None}))

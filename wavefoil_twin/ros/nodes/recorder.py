@@ -1,5 +1,9 @@
 """Recorder: every topic of the graph into a rosbag2 MCAP directory, stamped with sim time.
 
+It also writes /tf (tf2_msgs/TFMessage, ros/tf.py) at each odom sample, made from the recorded
+odom, hull attitude and foil joints, serialized by the rosbags typestore: every bag has the
+frame tree, also where tf2_msgs is not installed.
+
 Subscriptions are raw (no deserialization): the CDR bytes go straight into the bag. Lockstep
 messages are stamped with their header stamp, /clock with its time and the command topics with
 the newest tick. /recorder/progress tells the clock the newest step held completely, so the
@@ -18,12 +22,21 @@ from wavefoil_twin.bags.rosbag2 import BagWriter
 from wavefoil_twin.bags.rosbag2 import TopicSpec as BagTopic
 from wavefoil_twin.files import write_json
 from wavefoil_twin.ros import cdr, qos
-from wavefoil_twin.ros.nodes import params
+from wavefoil_twin.ros.nodes import navigation, params
 from wavefoil_twin.ros.nodes.fast_paths import raw_publisher, sim_time_setter
 from wavefoil_twin.ros.nodes.lockstep import message_class
 from wavefoil_twin.ros.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.ros.nodes.runner import run_node
-from wavefoil_twin.ros.topics import CLOCK_TOPIC, EXTRA_TOPICS, PROGRESS_TOPIC, build_topics
+from wavefoil_twin.ros.tf import TfBuilder
+from wavefoil_twin.ros.topics import (
+    CLOCK_TOPIC,
+    EXTRA_TOPICS,
+    NAV_TOPICS,
+    PROGRESS_TOPIC,
+    TF_MESSAGE,
+    TF_TOPIC,
+    build_topics,
+)
 
 # A killed recorder loses only its open chunk (bag_repair recovers the rest): 64 KiB is about
 # 0.2 s of a FLEUR run (341 kB per sim second) where rosbags' 1 MiB chunk would be 3 s.
@@ -50,17 +63,25 @@ class RecorderNode(Node):
         exclude = set(params.string_array(self, 'exclude'))
         specs = [s for s in build_topics(all_steppers) if s.name not in exclude]
         extras = [e for e in EXTRA_TOPICS if e.recorded and e.name not in exclude]
-        self.lockstep_topics = [s.name for s in specs]
+        plan = navigation.node_plan(self, all_steppers)
+        # navigation topics count for the progress with their period (navigation.py)
+        self._periods = {t: k for t, _, k in navigation.watch_periods(plan).values()
+                         if t not in exclude}
+        self.lockstep_topics = [s.name for s in specs] + list(self._periods)
         bag_topics = [(s.name, s.type_name, s.qos) for s in specs] + [
+            (t.name, t.type_name, t.qos) for t in NAV_TOPICS if t.name in self._periods] + [
             (e.name, e.type_name, e.qos) for e in extras]
         path = self.get_parameter('bag_dir').value
         if not path:
             raise ValueError('recorder needs the bag_dir parameter')
         self.bag_path = Path(path)
         self.names = {t: self.resolve_topic_name(t) for t, _, _ in bag_topics}
+        self._tf = self._tf_builder(plan, all_steppers, exclude, set(self.lockstep_topics))
+        tf_topics = [] if self._tf is None else [BagTopic(TF_TOPIC, TF_MESSAGE, qos.LOCKSTEP)]
         self.writer = BagWriter(self.bag_path, [
-            BagTopic(self.names[t], ty, qos.BY_NAME[q]) for t, ty, q in bag_topics],
+            BagTopic(self.names[t], ty, qos.BY_NAME[q]) for t, ty, q in bag_topics] + tf_topics,
             chunk_bytes=CHUNK_BYTES).open()
+        self._write_tf = self.writer.canonical_writer(TF_TOPIC) if self._tf else None
         self.latest: dict[str, int] = {}
         self.progress = -1
         self._at_progress = len(self.lockstep_topics)  # topics whose latest == progress
@@ -73,6 +94,14 @@ class RecorderNode(Node):
             kind = 'step' if t in self.lockstep_topics else ('clock' if t in stamped else 'cmd')
             self.create_subscription(message_class(ty), t, self._callback(t, kind),
                                      qos.BY_NAME[q], raw=True)
+
+    def _tf_builder(self, plan, steppers, exclude: set[str], recorded: set[str]):
+        """/tf for the bag (ros/tf.py) when the run has navigation, /tf is not excluded and
+        every topic it is made from is recorded."""
+        if plan is None or {'tf', TF_TOPIC} & exclude:
+            return None
+        builder = TfBuilder(steppers, self.dt_ns, plan.periods['odom'])
+        return builder if set(builder.topics) <= recorded else None
 
     def _callback(self, topic: str, kind: str):
         name = self.names[topic]
@@ -93,10 +122,16 @@ class RecorderNode(Node):
                     set_time(stamp)
             return clock
 
+        offset = self._periods.get(topic, 1) - 1      # a sample every k steps covers k
+        tf = self._tf if self._tf is not None and topic in self._tf.topics else None
+
         def step(data: bytes) -> None:
             stamp = stamp_of(data)
             write(stamp, data)
-            self._count(topic, stamp // dt_ns)
+            if tf is not None:
+                for tf_stamp, message in tf.feed(topic, data):
+                    self._write_tf(tf_stamp, message)
+            self._count(topic, stamp // dt_ns + offset)
         return step
 
     def _count(self, topic: str, k: int) -> None:

@@ -17,7 +17,7 @@ from rosgraph_msgs.msg import Clock
 
 from wavefoil_twin.files import write_json
 from wavefoil_twin.ros import cdr, qos
-from wavefoil_twin.ros.nodes import params
+from wavefoil_twin.ros.nodes import navigation, params
 from wavefoil_twin.ros.nodes.fast_paths import raw_publisher
 from wavefoil_twin.ros.nodes.lockstep import message_class
 from wavefoil_twin.ros.nodes.lockstep_core import dt_ns_of
@@ -69,7 +69,9 @@ class SimClockNode(Node):
         self.step_timeout_s = g('step_timeout_s').value
         self.startup_timeout_s = g('startup_timeout_s').value
         self.watch = primary_topics(all_steppers)
-        self.seen = {n: -1 for n in self.watch}
+        # the navigation node's topics, each sampled every k-th step (nodes/navigation.py)
+        nav_watch = navigation.watch_periods(navigation.node_plan(self, all_steppers))
+        self.seen = {n: -1 for n in [*self.watch, *nav_watch]}
         if g('wait_for_recorder').value:
             self.seen[RECORDER] = -1
         self.changed = {n: time.monotonic() for n in self.seen}
@@ -87,6 +89,9 @@ class SimClockNode(Node):
             spec = next(s for s in build_topics(all_steppers) if s.name == topic)
             self.create_subscription(message_class(spec.type_name), topic,
                                      self._seen_callback(name), qos.BY_NAME[spec.qos], raw=True)
+        for name, (topic, type_name, period) in nav_watch.items():
+            self.create_subscription(message_class(type_name), topic,
+                                     self._seen_callback(name, period), qos.LOCKSTEP, raw=True)
         if RECORDER in self.seen:
             self.create_subscription(Clock, PROGRESS_TOPIC, self._seen_callback(RECORDER),
                                      qos.LOCKSTEP, raw=True)
@@ -102,11 +107,12 @@ class SimClockNode(Node):
         self._last_tick = time.monotonic()
         self._publish(self._encoder.encode(n * self.dt_ns, ()))
 
-    def _seen_callback(self, name: str):
+    def _seen_callback(self, name: str, period: int = 1):
         window = self._window[name]
+        offset = period - 1          # a sample every `period` steps: done through k + offset
 
         def callback(data: bytes) -> None:
-            k = cdr.stamp_ns(data) // self.dt_ns
+            k = cdr.stamp_ns(data) // self.dt_ns + offset
             old = self.seen[name]
             if k > old:
                 self.seen[name] = k
