@@ -10,12 +10,23 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
+from wavefoil_twin.core.navigation import INPUT_SIGNALS
 from wavefoil_twin.ros import qos
+from wavefoil_twin.ros.nodes.navigation import navigation_plan
+from wavefoil_twin.ros.nodes.params import DEFAULT_MODEL
 from wavefoil_twin.ros.nodes.sim_clock import primary_topics
-from wavefoil_twin.ros.topics import CLOCK_TOPIC, EXTRA_TOPICS, TopicSpec, build_topics, node_name
+from wavefoil_twin.ros.topics import (
+    CLOCK_TOPIC,
+    EXTRA_TOPICS,
+    NAVIGATION_NODE,
+    TopicSpec,
+    build_topics,
+    node_name,
+)
 
 DOC_PATH = Path(__file__).resolve().parents[2] / 'msg_docs' / 'topics.md'
 DOC_CONFIG = 'config/fleur.yaml'
+DOC_DT_S = 0.01
 
 _HEAD = """# Topic contract
 
@@ -53,9 +64,48 @@ def _row(name, type_name, q, pub, subs) -> str:
     return f"| /{name} | {type_name} | {q} | {pub or '(external)'} | {', '.join(subs) or '-'} |"
 
 
-def _subscribers(spec: TopicSpec, watched: set[str]) -> list[str]:
+def _subscribers(spec: TopicSpec, watched: set[str], navigation: bool = False) -> list[str]:
     clock = ['sim_clock'] if spec.name in watched else []
-    return [node_name(s) for s in spec.subscribers] + clock + ['recorder']
+    nav = [NAVIGATION_NODE] if navigation and set(INPUT_SIGNALS) & set(spec.signals) else []
+    return [node_name(s) for s in spec.subscribers] + nav + clock + ['recorder']
+
+
+_NAV_HEAD = """## Navigation topics
+
+Published by the `navigation` node (ros/nodes/navigation.py; not a stepper, the engine does not
+run it) from the hull's topics of the same step, stamped t(n) in sim time, at the rates of the
+config's `navigation` section (a rate must divide the step rate; unset: odom 10, imu 50, gps 1
+Hz rounded down to a divisor). Frames (REP-105): `odom` earth-fixed ENU at the start point,
+over ground; `base_link` the hull at its LCG, x forward, y to port, z up; `foil_<id>` at each
+foil pivot, pitched with the foil. The sim clock counts these topics in its barrier (a sample
+every k-th step covers k steps), so they are lockstep topics like the others. Optional white
+Gaussian noise (`navigation.noise`, seeded by `navigation.seed` and the step index, the same in
+every run and layout); each covariance field holds the configured variances, 0 = exact
+(simulated truth).
+
+/tf (`tf2_msgs/msg/TFMessage`, absolute name): `odom -> base_link` (the odom pose) and
+`base_link -> foil_<id>` (translation: the pivot's lever x, -depth plus the PTO's relative
+heave; rotation: the foil pitch relative to the hull) at each odom sample. The recorder writes
+it into every bag (rosbags typestore, also where tf2_msgs is not installed); the navigation
+node publishes it live only where tf2_msgs is installed.
+"""
+
+
+def _navigation(plan) -> list[str]:
+    out = [_NAV_HEAD]
+    for t, k in plan.topics():
+        out.append(f'### /{t.name}\n')
+        out.append(f'{t.description}\n')
+        child = f', child_frame_id: `{t.child_frame}`' if t.child_frame else ''
+        out.append(f'- type: `{t.type_name}`; frame_id: `{t.frame}`{child}')
+        out.append(f'- QoS: {qos.describe(t.qos)}; rate: navigation.{t.sensor}_rate_hz (for '
+                   f'{{config}}: every {k} steps)')
+        out.append(f'- publisher: {NAVIGATION_NODE}; subscribers: sim_clock, recorder')
+        out.append('\n| field | signal | unit | meaning, sign |\n|---|---|---|---|')
+        for slot, unit, meaning in t.fields:
+            out.append(f'| `{slot}` | - | {unit} | {meaning} |')
+        out.append('')
+    return out
 
 
 def _extra_subscribers(e, steppers: Sequence) -> list[str]:
@@ -69,6 +119,7 @@ def render(steppers: Sequence, config: str = DOC_CONFIG) -> str:
     """The whole msg_docs/topics.md text for a model's steppers."""
     specs = build_topics(steppers)
     watched = set(primary_topics(steppers).values())
+    plan = navigation_plan(steppers, DEFAULT_MODEL, config, [], DOC_DT_S)
     qos_lines = '\n'.join(f'- {qos.describe(n)}' for n in ('LOCKSTEP', 'COMMAND', 'LATCHED'))
     qos_lines += '\n- CLOCK: the same profile as LOCKSTEP'
     out = [_HEAD.format(config=config, qos=qos_lines)]
@@ -76,7 +127,9 @@ def render(steppers: Sequence, config: str = DOC_CONFIG) -> str:
         out.append(_row(e.name, e.type_name, e.qos, e.publisher, _extra_subscribers(e, steppers)))
     for s in specs:
         out.append(_row(s.name, s.type_name, s.qos, node_name(s.publisher),
-                        _subscribers(s, watched)))
+                        _subscribers(s, watched, plan is not None)))
+    for t, _ in plan.topics() if plan is not None else ():
+        out.append(_row(t.name, t.type_name, t.qos, NAVIGATION_NODE, ['sim_clock', 'recorder']))
     out.append('\n## Lockstep topics\n')
     for s in specs:
         out.append(f'### /{s.name}\n')
@@ -85,13 +138,16 @@ def render(steppers: Sequence, config: str = DOC_CONFIG) -> str:
         out.append(f'- type: `{s.type_name}` ({s.kind}); frame_id: {frame}')
         out.append(f'- QoS: {qos.describe(s.qos)}; rate: one per macro step')
         out.append(f'- publisher: {node_name(s.publisher)} (stepper `{s.publisher}`); '
-                   f'subscribers: {", ".join(_subscribers(s, watched))}')
+                   f'subscribers: {", ".join(_subscribers(s, watched, plan is not None))}')
         if s.joints:
             out.append(f"- joints: {', '.join(f'`{j}`' for j in s.joints)}")
         out.append('\n| field | signal | unit | meaning, sign |\n|---|---|---|---|')
         for f in s.fields:
             out.append(f'| `{f.slot}` | `{f.signal}` | {f.unit} | {f.meaning} |')
         out.append('')
+    if plan is not None:
+        out.extend(line.replace('{config}', f'`{config}` at dt {DOC_DT_S:g} s')
+                   for line in _navigation(plan))
     out.append('## Other topics\n')
     for e in EXTRA_TOPICS:
         out.append(f'### /{e.name}\n')

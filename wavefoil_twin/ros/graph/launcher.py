@@ -35,7 +35,7 @@ from wavefoil_twin.ros.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.ros.nodes.params import CLOCK_MODES, DEFAULT_MODEL, resolve_callable
 from wavefoil_twin.ros.nodes.runner import CaughtSignals
 from wavefoil_twin.ros.nodes.sim_clock import CLOCK_RANGES
-from wavefoil_twin.sim.config import check_run_settings
+from wavefoil_twin.sim.config import check_navigation, check_run_settings
 
 LAYOUTS = ('processes', 'single')
 RUN_DIR_NAME = 'graph_run'        # a failed run's logs, parameters and status, in its bag
@@ -150,6 +150,8 @@ def run_graph(cfg_path, overrides: Sequence[str] = (), *, layout: str = 'process
     dt_s = cfg_dt if dt_s is None else float(dt_s)
     check_run_settings(dt_s=dt_s, duration_s=duration_s)
     dt_ns_of(dt_s)
+    if cfg is not None:
+        check_navigation(cfg, dt_s)               # the navigation rates at this run's dt
     clock = {'duration_s': duration_s, 'rate': float(rate),
              'step_timeout_s': float(step_timeout_s),
              'startup_timeout_s': float(startup_timeout_s)}

@@ -54,7 +54,10 @@ def plan_replay(bag, topics: Sequence[str] = (), exclude: Sequence[str] = (),
                 wait_for: Sequence[str] = ()) -> ReplayPlan:
     """Check the bag and the topic choices and read every message; BagError/TwinConfigError."""
     types = check_bag(bag).topics
-    wanted = (_absolute(topics) or set(types)) - _absolute(exclude) - {'/' + PROGRESS_TOPIC}
+    # by default every recorded topic this install can publish: /tf (tf2_msgs, written by the
+    # recorder from the rosbags typestore) only where tf2_msgs is installed
+    wanted = (_absolute(topics) or {t for t in types if _installed(types[t])}) - \
+        _absolute(exclude) - {'/' + PROGRESS_TOPIC}
     if missing := wanted - set(types):
         raise BagError(f'replay --topics: bag {shown(bag)} has no topics '
                        f'{shown(sorted(missing))}; it has {shown(sorted(types))}')
@@ -62,18 +65,24 @@ def plan_replay(bag, topics: Sequence[str] = (), exclude: Sequence[str] = (),
         raise BagError(f'replay --wait-for: bag {shown(bag)} has no topics '
                        f'{shown(sorted(missing))}; it has {shown(sorted(types))}')
     for topic in wanted | _absolute(wait_for):
-        try:
-            message_class(types[topic])
-        except (ImportError, AttributeError, ValueError):
+        if not _installed(types[topic]):
             raise BagError(f'replay: topic {shown(topic, 80)} of bag {shown(bag)} has type '
                            f'{shown(types[topic], 80)}, which no installed package '
-                           'defines') from None
+                           'defines')
     with reading(bag):
         messages = sorted((stamp, i, topic, data) for i, (topic, stamp, data)
                           in enumerate(iter_raw(bag, sorted(wanted))))
     groups = [(stamp, [(t, d) for _, _, t, d in group])
               for stamp, group in groupby(messages, key=lambda m: m[0])]
     return ReplayPlan(str(bag), types, tuple(sorted(wanted)), tuple(wait_for), groups)
+
+
+def _installed(type_name: str) -> bool:
+    try:
+        message_class(type_name)
+    except (ImportError, AttributeError, ValueError):
+        return False
+    return True
 
 
 class ReplayNode(Node):
