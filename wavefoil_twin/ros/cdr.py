@@ -97,6 +97,11 @@ class Encoder:
                 self._consts.append(p)
                 pos += 1
 
+    @property
+    def size(self) -> int:
+        """Length [bytes] of this layout's messages (canonical: no trailing padding)."""
+        return self._struct.size
+
     def encode(self, stamp_ns: int, values: Sequence[float]) -> bytes:
         return self.pack(self.args(stamp_ns, values))
 

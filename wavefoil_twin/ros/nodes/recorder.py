@@ -124,6 +124,8 @@ class RecorderNode(Node):
 
         offset = self._periods.get(topic, 1) - 1      # a sample every k steps covers k
         tf = self._tf if self._tf is not None and topic in self._tf.topics else None
+        if topic in self._periods:
+            write = self._canonical_navigation(topic, write)
 
         def step(data: bytes) -> None:
             stamp = stamp_of(data)
@@ -133,6 +135,20 @@ class RecorderNode(Node):
                     self._write_tf(tf_stamp, message)
             self._count(topic, stamp // dt_ns + offset)
         return step
+
+    @staticmethod
+    def _canonical_navigation(topic: str, write):
+        """write() of a navigation topic without the DDS transport's trailing padding: a
+        NavSatFix (133 bytes) arrives padded to a multiple of 4 from another process, as one
+        canonical message from the same one."""
+        t = next(t for t in NAV_TOPICS if t.name == topic)
+        size = cdr.navigation_encoder(t.type_name, t.frame, t.child_frame).size
+
+        def canonical(stamp: int, data) -> None:
+            if len(data) > size and not any(data[size:]):
+                data = data[:size]
+            write(stamp, bytes(data))
+        return canonical
 
     def _count(self, topic: str, k: int) -> None:
         # Progress is the newest step every lockstep topic has reached. In lockstep mode that is
