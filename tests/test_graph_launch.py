@@ -16,7 +16,8 @@ def test_launch_file_compiles_and_starts_every_node():
              and getattr(n.func, 'id', '') == 'node']
     started = {(c.args[0].value, c.args[1].value) for c in calls}
     expected = {(executable(s.name)[0], node_name(s.name)) for s in doc_steppers()}
-    assert expected | {('recorder', 'recorder'), ('sim_clock', 'sim_clock')} == started
+    assert expected | {('recorder', 'recorder'), ('sim_clock', 'sim_clock'),
+                       ('navigation', 'navigation')} == started
 
 
 def test_every_console_script_node_has_main():
