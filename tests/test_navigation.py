@@ -296,3 +296,19 @@ def test_noise_depends_only_on_seed_step_and_sensor():
     other = _decoded('odom', nav.NavigationParams(noise=NOISE, seed=4), [5], s)
     assert not np.array_equal(a[0], other[0])
     assert not np.array_equal(_decoded('imu', p, [5], s)[0, 13:16], a[0, 0:3])
+
+
+@pytest.mark.parametrize('sensor', nav.SENSORS)
+def test_navigation_bytes_are_canonical_cdr_of_rclpys_message(sensor):
+    """What rclpy serializes for the same message, made canonical (bags/rosbag2.py), is the
+    encoder's output byte for byte."""
+    from rclpy.serialization import serialize_message
+
+    from wavefoil_twin.bags.rosbag2 import canonical_cdr
+    from wavefoil_twin.ros.nodes.lockstep import message_class
+    topic = nav_topic(sensor)
+    codec = NavigationCodec(topic, nav.SensorModel(nav.NavigationParams(noise=NOISE, seed=2)))
+    s = {name: 0.1 * (i + 1) for i, name in enumerate(nav.INPUT_SIGNALS)}
+    data = codec.encode(7_000_000_123, 12, s)
+    message = deserialize_message(data, message_class(topic.type_name))
+    assert canonical_cdr(topic.type_name, serialize_message(message)) == data
