@@ -5,6 +5,10 @@ lockstep: as fast as the graph allows, deterministic. realtime: ticks paced to t
 node or the recorder falls qos.REALTIME_SLACK steps behind (an overloaded machine runs slower
 than real time rather than lose samples). Either way a node that stops
 answering for step_timeout_s ends the run with a report naming it (status_file).
+
+The barrier watches each stepper node's first topic and each navigation topic
+(nodes/navigation.py): a topic sampled every k-th step, seen at step m, says that its node has
+done steps m .. m + k - 1 (it publishes nothing in between).
 """
 from __future__ import annotations
 
