@@ -106,3 +106,21 @@ def test_bag_export_writes_the_navigation_csvs(runs, tmp_path):
     lat = np.array([float(dict(zip(gps[0].split(','), r.split(',')))['latitude'])
                     for r in gps[1:]])
     assert np.all(np.abs(lat - 50.70) < 1e-3)
+
+
+def test_disabled_navigation_runs_without_the_node(tmp_path):
+    s = run_graph(CONFIG, ['navigation.enabled=false'], layout='single', duration_s=0.5,
+                  dt_s=DT_S, bag_dir=tmp_path / 'bag', max_wall_s=60)
+    assert s['error'] is None, s['error']
+    topics = {t for t, _, _ in iter_raw(tmp_path / 'bag')}
+    assert not topics & {'/odom', '/imu/data', '/gps/fix', '/tf'} and '/hull/pose' in topics
+    assert 'navigation' not in {n['node'] for n in s['nodes']}
+
+
+def test_a_rate_the_runs_dt_does_not_allow_is_refused_before_anything_runs(tmp_path):
+    from wavefoil_twin.errors import TwinConfigError
+    with pytest.raises(TwinConfigError, match=r'^navigation\.odom_rate_hz must divide the step '
+                       r'rate 66\.6667 Hz .*got 10$'):
+        run_graph(CONFIG, ['navigation.odom_rate_hz=10'], layout='single', duration_s=1.0,
+                  dt_s=0.015, bag_dir=tmp_path / 'bag')
+    assert not (tmp_path / 'bag').exists()
