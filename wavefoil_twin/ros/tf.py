@@ -69,10 +69,10 @@ def tf_message(stamp_ns: int, transforms: Sequence[tuple[str, str, tuple, tuple]
     """CDR bytes of a TFMessage of (parent, child, translation, quaternion xyzw) at stamp."""
     ts, t = _types()
     sec, nsec = divmod(stamp_ns, 1_000_000_000)
-    header = t['Header'](stamp=t['Time'](sec=sec, nanosec=nsec), frame_id='')
+    stamp = t['Time'](sec=sec, nanosec=nsec)
     msgs = []
     for parent, child, (x, y, z), (qx, qy, qz, qw) in transforms:
-        h = t['Header'](stamp=header.stamp, frame_id=parent)
+        h = t['Header'](stamp=stamp, frame_id=parent)
         msgs.append(t['TransformStamped'](header=h, child_frame_id=child, transform=t[
             'Transform'](translation=t['Vector3'](x=x, y=y, z=z),
                          rotation=t['Quaternion'](x=qx, y=qy, z=qz, w=qw))))
@@ -114,10 +114,10 @@ class TfBuilder:
         self._odom = cdr.navigation_encoder(ODOMETRY, ODOM_FRAME, BASE_FRAME).matcher(range(7))
         self._decoders = {ODOM_TOPIC: self._decode_odom}
         attitude = next(s for s in specs.values() if HULL.pitch_rad in s.signals)
-        self._decoders[attitude.name] = self._signals(TopicCodec(attitude))
+        self._decoders[attitude.name] = TopicCodec(attitude).decode
         for f in self.frames:
             js = next(s for s in specs.values() if foil_signals(f.foil_id).pitch_rad in s.signals)
-            self._decoders[js.name] = self._signals(TopicCodec(js))
+            self._decoders[js.name] = TopicCodec(js).decode
         self.topics = tuple(self._decoders)
         self._pending: dict[int, dict[str, object]] = {}
 
@@ -126,10 +126,6 @@ class TfBuilder:
         if got is None:
             raise ValueError(f'{ODOM_TOPIC}: not the layout the navigation node writes')
         return got
-
-    @staticmethod
-    def _signals(codec: TopicCodec):
-        return codec.decode
 
     def feed(self, topic: str, data) -> list[tuple[int, bytes]]:
         stamp = cdr.stamp_ns(data)
