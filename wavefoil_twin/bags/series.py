@@ -59,10 +59,12 @@ def _until_truncated(messages):
 
 
 def timeseries_from_bag(bag_dir, steppers: Sequence, dt_s: float, *,
-                        error: str | None = None) -> TimeSeries:
-    """Every stepper output per step, rows t = 0 .. last step held completely."""
+                        error: str | None = None, namespace: str = '') -> TimeSeries:
+    """Every stepper output per step, rows t = 0 .. last step held completely; ``namespace``:
+    the run's ('/boat1'; '' = /)."""
     dt_ns = dt_ns_of(dt_s)
-    codecs = {'/' + s.name: TopicCodec(s) for s in build_topics(steppers)}
+    ns = namespace.rstrip('/')
+    codecs = {f'{ns}/{s.name}': TopicCodec(s) for s in build_topics(steppers)}
     rows: dict[int, dict[str, float]] = {}
     for topic, _, data in iter_raw(bag_dir, list(codecs)):
         stamp, values = codecs[topic].decode(data)

@@ -16,8 +16,8 @@ from wavefoil_twin.files import check_output_dir, label_dir, to_json
 from wavefoil_twin.missions.predict import JOBS
 from wavefoil_twin.progress import ProgressLine
 
-GRAPH_KEYS = ('bag_path', 'layout', 'mode', 'real_time_factor', 'wall_s', 'late_inputs',
-              'missing_nodes', 'error')
+GRAPH_KEYS = ('bag_path', 'layout', 'mode', 'real_time_factor', 'wall_s', 'late_steps',
+              'late_inputs', 'missing_nodes', 'domain_id', 'namespace', 'wait_for', 'error')
 
 
 def _out_dir(args, mission) -> Path:
@@ -30,12 +30,23 @@ def _out_dir(args, mission) -> Path:
     return check_output_dir(out, '--out', overwrite=args.overwrite, results=results)
 
 
-def _run(args, mission, out: Path):
+def _join(args) -> dict:
+    """--domain-id, --namespace, --wait-for checked (they need --graph)."""
+    from wavefoil_twin.ros.graph.launcher import join_options
+    join = join_options(args)
+    given = [o for o, v in (('--domain-id', args.domain_id), ('--namespace', args.namespace),
+                            ('--wait-for', args.wait_for)) if v]
+    if given and args.backend != 'graph':
+        raise TwinConfigError(f'{given[0]} needs --graph (the engine runs no ROS graph)')
+    return join
+
+
+def _run(args, mission, out: Path, join: dict):
     """(MissionResult, the graph's own summary or None)."""
     if args.backend == 'graph':
         from wavefoil_twin.missions.graph_backend import run_mission_graph
         return run_mission_graph(args.mission, args.overrides, out_dir=out, layout=args.layout,
-                                 overwrite=args.overwrite)
+                                 overwrite=args.overwrite, announce=True, **join)
     from wavefoil_twin.missions.runner import MissionRunner, mission_progress
     return MissionRunner(mission, progress=mission_progress(mission)).run(), None
 
@@ -66,9 +77,10 @@ def run(args) -> int:
     from wavefoil_twin.missions.spec import load_mission
     if args.jobs is not None:
         check_option('--jobs', args.jobs, JOBS)
+    join = _join(args)
     mission = load_mission(args.mission, args.overrides)
     out = _out_dir(args, mission)
-    result, graph_summary = _run(args, mission, out)
+    result, graph_summary = _run(args, mission, out, join)
     predictions, stopped, missing = _predictions(args, mission, result)
     extra = {} if graph_summary is None else {
         'graph': {k: graph_summary.get(k) for k in GRAPH_KEYS}}
@@ -105,8 +117,9 @@ def add_parser(subparsers) -> None:
     backend.add_argument('--graph', dest='backend', action='store_const', const='graph',
                          help='the ROS 2 node graph (records a bag)')
     p.set_defaults(backend='engine')
-    from wavefoil_twin.ros.graph.launcher import add_layout_arguments
+    from wavefoil_twin.ros.graph.launcher import add_join_arguments, add_layout_arguments
     add_layout_arguments(p)                    # with --graph
+    add_join_arguments(p)
     p.add_argument('--set', dest='overrides', action='append', default=[],
                    metavar='KEY=VALUE', help='override a vessel config key (repeatable)')
     p.add_argument('--predict', dest='predict', action='store_true', default=None,

@@ -1,19 +1,31 @@
-"""A private DDS domain per graph run, held with an fcntl lock for the run's duration.
+"""The DDS domain and namespace of a graph run; the domain held with an fcntl lock for the run.
 
 Concurrent runs (a test and CI, two sweeps) each lock a different ROS_DOMAIN_ID, so their nodes
-never discover each other; discovery is also kept on this machine (LOCALHOST).
+never discover each other; discovery is also kept on this machine (LOCALHOST). A domain the user
+names (``--domain-id``, ``ROS_DOMAIN_ID``) is locked too, so two twin runs cannot share it. In
+one process the lock is re-entrant: code that holds a domain (a test with an outside node) can
+hand it to run_graph.
 """
 from __future__ import annotations
 
 import fcntl
 import os
+import re
 import tempfile
+import threading
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
+from typing import Iterator, Mapping
+
+from wavefoil_twin.errors import TwinConfigError
 
 DOMAIN_IDS = range(1, 102)        # 0 is everybody's default; > 101 collides with ephemeral ports
+NAMED_DOMAIN_IDS = range(0, 102)  # what a user may name (0 included: the ROS default)
 LOCAL_DISCOVERY = {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST'}
+_NAMESPACE_TOKEN = re.compile(r'[A-Za-z_][A-Za-z0-9_]*\Z')
+
+_held: dict[int, list] = {}       # domain -> [fd, holders] of the locks this process holds
+_held_lock = threading.Lock()
 
 
 def lock_dir() -> Path:
@@ -22,25 +34,92 @@ def lock_dir() -> Path:
     return path
 
 
-@contextmanager
-def domain_lock() -> Iterator[int]:
-    """Yield a ROS domain id no other wavefoil_twin run holds; release it on exit."""
-    ids = list(DOMAIN_IDS)
-    start = os.getpid() % len(ids)
-    for domain in ids[start:] + ids[:start]:
+def check_domain_id(value, option: str = '--domain-id') -> int:
+    """A user's domain id as an int in [0, 101]; TwinConfigError naming ``option`` otherwise."""
+    try:
+        domain = int(str(value).strip())
+    except ValueError:
+        domain = None
+    if domain is None or domain not in NAMED_DOMAIN_IDS:
+        raise TwinConfigError(f'{option} must be an integer in [0, 101] (ROS 2 domain ids '
+                              f'that map to valid ports), got {value!r}')
+    return domain
+
+
+def requested_domain(domain_id: int | None, environ: Mapping[str, str] | None = None
+                     ) -> int | None:
+    """The domain the user asked for: ``--domain-id``, else an explicit ROS_DOMAIN_ID in the
+    environment, else None (a private automatic one)."""
+    if domain_id is not None:
+        return check_domain_id(domain_id)
+    env = os.environ if environ is None else environ
+    text = env.get('ROS_DOMAIN_ID', '').strip()
+    return check_domain_id(text, 'ROS_DOMAIN_ID') if text else None
+
+
+def check_namespace(namespace: str | None) -> str:
+    """'' or a ROS namespace as an absolute name ('/boat1'); TwinConfigError otherwise."""
+    if not namespace or namespace == '/':
+        return ''
+    ns = namespace if namespace.startswith('/') else '/' + namespace
+    tokens = ns[1:].split('/')
+    if not all(_NAMESPACE_TOKEN.match(t) for t in tokens):
+        raise TwinConfigError(f'--namespace must be names of letters, digits and _ (not '
+                              f'starting with a digit) separated by /, got {namespace!r}')
+    return ns
+
+
+def _try_lock(domain: int, reenter: bool) -> bool:
+    with _held_lock:
+        if domain in _held:
+            if reenter:
+                _held[domain][1] += 1
+            return reenter
         fd = os.open(lock_dir() / f'domain_{domain}.lock', os.O_CREAT | os.O_RDWR, 0o666)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             os.close(fd)
-            continue
-        try:
-            yield domain
-        finally:
-            fcntl.flock(fd, fcntl.LOCK_UN)
-            os.close(fd)
-        return
-    raise RuntimeError(f'every ROS domain id in {DOMAIN_IDS} is locked in {lock_dir()}')
+            return False
+        _held[domain] = [fd, 1]
+        return True
+
+
+def _unlock(domain: int) -> None:
+    with _held_lock:
+        entry = _held[domain]
+        entry[1] -= 1
+        if entry[1] == 0:
+            del _held[domain]
+            fcntl.flock(entry[0], fcntl.LOCK_UN)
+            os.close(entry[0])
+
+
+@contextmanager
+def domain_lock(requested: int | None = None) -> Iterator[int]:
+    """Yield a ROS domain id no other wavefoil_twin run holds; release it on exit.
+
+    ``requested``: that domain, or TwinConfigError if another process holds it (this process
+    may hold it already: the holder hands it on); None: a domain nobody holds, this process
+    included, searched from this process's pid.
+    """
+    if requested is not None:
+        domain = check_domain_id(requested)
+        if not _try_lock(domain, reenter=True):
+            raise TwinConfigError(f'--domain-id {domain}: another wavefoil_twin run holds ROS '
+                                  f'domain {domain} (lock {lock_dir()}/domain_{domain}.lock); '
+                                  'give another --domain-id, or none for a free one')
+    else:
+        ids = list(DOMAIN_IDS)
+        start = os.getpid() % len(ids)
+        domain = next((d for d in ids[start:] + ids[:start] if _try_lock(d, reenter=False)),
+                      None)
+        if domain is None:
+            raise RuntimeError(f'every ROS domain id in {DOMAIN_IDS} is locked in {lock_dir()}')
+    try:
+        yield domain
+    finally:
+        _unlock(domain)
 
 
 def graph_env(domain: int, base: dict | None = None) -> dict:

@@ -23,26 +23,29 @@ def _params(values: dict) -> list[Parameter]:
     return [Parameter(k, value=v) for k, v in values.items() if v is not None and v != []]
 
 
-def _make_nodes(steppers: Sequence, context, common: dict, node_params: dict | None) -> list:
+def _make_nodes(steppers: Sequence, context, common: dict, node_params: dict | None,
+                namespace: str) -> list:
     """One node per stepper; a node given its own parameters builds its own steppers from
     them (as a node process does), the others share the launcher's."""
     nodes = []
     for s in steppers:
         own = (node_params or {}).get(node_name(s.name))
         nodes.append(make_node(s.name, context=context, steppers=None if own else steppers,
+                               namespace=namespace,
                                parameter_overrides=_params({**common, **(own or {})})))
     return nodes
 
 
 def run_in_process(steppers: Sequence, *, domain: int, common: dict, clock: dict,
                    bag_dir: str | None, node_params: dict | None = None,
-                   max_wall_s: float | None = None, stop=None, signals=None) -> dict:
+                   max_wall_s: float | None = None, stop=None, signals=None,
+                   namespace: str = '') -> dict:
     """Run the graph to completion or failure; returns the statuses of clock, nodes, recorder.
 
     `common` holds the parameters every node gets (dt_s, mode, config_file, overrides);
     `clock` the sim_clock's own (duration_s, rate, step_timeout_s, ...); `node_params`
     {node name: {parameter: value}}; `signals` a CaughtSignals whose SIGINT/SIGTERM end the
-    run (rclpy installs no signal handler of its own here).
+    run (rclpy installs no signal handler of its own here); `namespace` the nodes' ('' = /).
     """
     os.environ.update(LOCAL_DISCOVERY)
     context = Context()
@@ -50,8 +53,8 @@ def run_in_process(steppers: Sequence, *, domain: int, common: dict, clock: dict
     nodes, recorder, error = [], None, None
     executor = None
     try:
-        kw = {'context': context, 'steppers': steppers}
-        nodes = _make_nodes(steppers, context, common, node_params)
+        kw = {'context': context, 'steppers': steppers, 'namespace': namespace}
+        nodes = _make_nodes(steppers, context, common, node_params, namespace)
         if bag_dir is not None:
             recorder = RecorderNode(parameter_overrides=_params({**common, 'bag_dir': bag_dir}),
                                     **kw)

@@ -40,11 +40,11 @@ def how_it_ended(child) -> str:
 def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
                   bag_dir: str | None, run_dir: Path, node_params: dict | None = None,
                   max_wall_s: float | None = None, stop=None,
-                  signals: CaughtSignals | None = None) -> dict:
+                  signals: CaughtSignals | None = None, namespace: str = '') -> dict:
     """Start, supervise and stop the graph; returns statuses like run_in_process plus pids.
 
     ``signals``: the caller's CaughtSignals (SIGINT/SIGTERM end the run); one of its own if
-    None.
+    None. ``namespace``: every node's ('' = /).
     """
     log_dir, status_dir = run_dir / 'logs', run_dir / 'status'
     log_dir.mkdir(parents=True, exist_ok=True)
@@ -60,7 +60,7 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
     for name, _, extra in plan:
         own = {**extra, **(node_params or {}).get(name, {}),
                'status_file': str(status_dir / f'{name}.json')}
-        doc[name] = {'ros__parameters': own}
+        doc[f'{namespace}/{name}' if namespace else name] = {'ros__parameters': own}
     params_file = run_dir / 'params.yaml'
     params_file.write_text(yaml.safe_dump(doc, sort_keys=False))
     env = graph_env(domain)
@@ -69,9 +69,11 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
     children, error = [], None
     with nullcontext(signals) if signals is not None else CaughtSignals() as signals:
         try:
+            remap = ['-r', f'__ns:={namespace}'] if namespace else []
             for name, module, _ in plan:
-                children.append(spawn(name, module, ['-r', f'__node:={name}', '--params-file',
-                                                     str(params_file)], env=env, log_dir=log_dir))
+                children.append(spawn(name, module, ['-r', f'__node:={name}', *remap,
+                                                     '--params-file', str(params_file)],
+                                      env=env, log_dir=log_dir))
             clock_child = children[-1]
             deadline = None if max_wall_s is None else time.monotonic() + max_wall_s
             while error is None:

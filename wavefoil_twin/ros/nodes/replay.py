@@ -28,9 +28,9 @@ from wavefoil_twin.bags.series import iter_raw
 from wavefoil_twin.ros import cdr, qos
 from wavefoil_twin.ros.nodes.lockstep import message_class
 from wavefoil_twin.ros.nodes.params import float_descriptor, string_array
-from wavefoil_twin.ros.topics import EXTRA_TOPICS, PROGRESS_TOPIC
+from wavefoil_twin.ros.topics import EXTRA_TOPICS, PROGRESS_TOPIC, absolute
 
-_QOS = {'/' + e.name: e.qos for e in EXTRA_TOPICS}
+_QOS = {absolute(e.name): e.qos for e in EXTRA_TOPICS}
 RATE_RANGE = (1e-3, 1e4)           # sim seconds per wall second
 ACK_TIMEOUT_S = 2.0                # longest the end waits for subscribers' acknowledgements
 
