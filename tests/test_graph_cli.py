@@ -13,7 +13,7 @@ from rosbags.rosbag2 import Reader
 from test_graph_supervision import wait_for_bag
 
 from wavefoil_twin.bags.rosbag2 import bag_info
-from wavefoil_twin.ros.graph.launcher import RUN_DIR_NAME
+from wavefoil_twin.ros.graph.launcher import GRAPH_FILE, RUN_DIR_NAME
 from wavefoil_twin.ros.graph.supervisor import group_members
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -110,7 +110,8 @@ def test_a_run_that_succeeds_leaves_no_run_directory(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert 'removed (the run succeeded)' in proc.stdout
     assert set(Path('/tmp').glob('wavefoil_graph_*')) <= before
-    assert sorted(p.name for p in (tmp_path / 'bag').iterdir()) == ['bag.mcap', 'metadata.yaml']
+    assert sorted(p.name for p in (tmp_path / 'bag').iterdir()) == [
+        'bag.mcap', GRAPH_FILE, 'metadata.yaml']
 
 
 @pytest.mark.parametrize('layout', ['--single-process', '--processes'])

@@ -207,16 +207,18 @@ def test_a_killed_node_is_exit_status_4_naming_it(tmp_path):
             launcher.kill()
             launcher.communicate(timeout=5)
     assert launcher.returncode == 4, err
-    lines = err.decode().strip().splitlines()
-    assert len(lines) == 1 and 'foil_fwd killed by SIGKILL' in lines[0], err
+    lines = err.decode().strip().splitlines()     # where to join, then what went wrong
+    assert len(lines) == 2 and lines[0].startswith('graph starting on ROS domain '), err
+    assert 'foil_fwd killed by SIGKILL' in lines[1], err
     assert processes_of(run_dir) == []
     assert bag_info(bag)['message_count'] > 0
 
 
 def test_a_realtime_run_waits_for_a_node_held_up_instead_of_losing_steps(tmp_path):
     """Real time, a node held up for 1.5 s (150 steps, more than the topics' depth of 64): the
-    clock waits for it (qos.REALTIME_SLACK) rather than running on, so no tick and no sample
-    is lost and the recorded series is whole; the run only ends later than real time."""
+    clock waits for it (realtime is the lockstep schedule paced), so no tick and no sample is
+    lost and the recorded series is whole; the steps it held up are counted late, the first
+    against it."""
     held = []
 
     def hold_up():
@@ -234,4 +236,6 @@ def test_a_realtime_run_waits_for_a_node_held_up_instead_of_losing_steps(tmp_pat
     assert not errors and held, (errors, s['error'])
     assert s['error'] is None, s['error']
     assert len(s['timeseries'].t_s) == 601
+    assert s['late_steps'] >= 100 and sum(s['late_inputs'].values()) == s['late_steps']
+    assert s['late_inputs'].get('foil_fwd', 0) >= 1, s['late_inputs']
     assert_clean(s, tmp_path / 'run')

@@ -245,3 +245,9 @@ def _decode_joint_state_slow(data) -> tuple[int, list[str], tuple, tuple, tuple]
         if len(seen) < 64:
             seen.append((prefix, tuple(names), layout))
     return stamp_ns(data), names, arrays[0], arrays[1], arrays[2]
+
+
+def frame_id(data) -> str:
+    """The header's frame_id of a message whose first field is a std_msgs/Header."""
+    (n,) = _U32.unpack_from(data, 12)
+    return bytes(data[16:15 + n]).decode('utf-8', 'replace') if n else ''

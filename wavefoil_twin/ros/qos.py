@@ -9,10 +9,6 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 # RECORDER_WINDOW steps behind the clock, so KEEP_LAST with this depth never drops a sample.
 LOCKSTEP_DEPTH = 64
 RECORDER_WINDOW = 32
-# Real time: the clock runs at most this many steps ahead of the slowest node or the recorder,
-# so an overloaded machine slows the run below real time instead of overflowing the depth
-# (dropped ticks or samples would cut the recorded series short).
-REALTIME_SLACK = LOCKSTEP_DEPTH // 2
 
 # /clock and every per-step state topic. Reliable (the lockstep waits for each sample) and
 # transient-local, so a node whose subscription matches late still receives the samples it
@@ -27,12 +23,21 @@ COMMAND = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.VOLATILE)
 
+# Lockstep acknowledgements of outside nodes (control/ack, --wait-for): every ack counts (the
+# clock and the command-taking nodes wait for each), reliable; transient-local so that the
+# ack of t = 0, often published before discovery has matched the outside node's publisher to
+# the clock, still arrives; the depth of the lockstep topics, since an ack is one per step.
+ACK = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=LOCKSTEP_DEPTH,
+                 reliability=ReliabilityPolicy.RELIABLE,
+                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
 # Configuration-like data published once (latched): late subscribers get the last sample.
 LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-BY_NAME = {'LOCKSTEP': LOCKSTEP, 'CLOCK': CLOCK, 'COMMAND': COMMAND, 'LATCHED': LATCHED}
+BY_NAME = {'LOCKSTEP': LOCKSTEP, 'CLOCK': CLOCK, 'COMMAND': COMMAND, 'ACK': ACK,
+           'LATCHED': LATCHED}
 
 
 def describe(name: str) -> str:

@@ -12,7 +12,14 @@ from typing import Sequence
 
 from wavefoil_twin.ros import qos
 from wavefoil_twin.ros.nodes.sim_clock import primary_topics
-from wavefoil_twin.ros.topics import CLOCK_TOPIC, EXTRA_TOPICS, TopicSpec, build_topics, node_name
+from wavefoil_twin.ros.topics import (
+    CLOCK_TOPIC,
+    EXTRA_TOPICS,
+    TopicSpec,
+    absolute,
+    build_topics,
+    node_name,
+)
 
 DOC_PATH = Path(__file__).resolve().parents[2] / 'msg_docs' / 'topics.md'
 DOC_CONFIG = 'config/fleur.yaml'
@@ -50,7 +57,8 @@ QoS profiles (`wavefoil_twin/ros/qos.py`):
 
 
 def _row(name, type_name, q, pub, subs) -> str:
-    return f"| /{name} | {type_name} | {q} | {pub or '(external)'} | {', '.join(subs) or '-'} |"
+    return (f"| {absolute(name)} | {type_name} | {q} | {pub or '(external)'} | "
+            f"{', '.join(subs) or '-'} |")
 
 
 def _subscribers(spec: TopicSpec, watched: set[str]) -> list[str]:
@@ -94,7 +102,7 @@ def render(steppers: Sequence, config: str = DOC_CONFIG) -> str:
         out.append('')
     out.append('## Other topics\n')
     for e in EXTRA_TOPICS:
-        out.append(f'### /{e.name}\n')
+        out.append(f'### {absolute(e.name)}\n')
         out.append(f'- type: `{e.type_name}`; QoS: {qos.describe(e.qos)}')
         out.append(f"- publisher: {e.publisher or '(external: autopilot, mission, user)'}; "
                    f"subscribers: {', '.join(_extra_subscribers(e, steppers))}"

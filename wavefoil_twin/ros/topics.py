@@ -41,7 +41,10 @@ CLOCK = 'rosgraph_msgs/msg/Clock'
 FLOAT = 'std_msgs/msg/Float64'
 STRING = 'std_msgs/msg/String'
 
-CLOCK_TOPIC = 'clock'
+HEADER = 'std_msgs/msg/Header'
+
+CLOCK_TOPIC = '/clock'            # absolute: a namespaced graph still runs on the global clock
+ACK_TOPIC = 'control/ack'
 PROGRESS_TOPIC = 'recorder/progress'
 MODE_TOPIC = 'control/mode'
 SPEED_SETPOINT_TOPIC = 'control/speed_setpoint'
@@ -316,12 +319,23 @@ EXTRA_TOPICS: tuple[ExtraTopic, ...] = (
     ExtraTopic(RUDDER_TOPIC, FLOAT, 'COMMAND', '', ('mode_controller',), 'rad',
                'rudder angle command, + turns to port, |angle| <= pi/2 (the rudder clips it '
                'to its own limit)'),
+    ExtraTopic(ACK_TOPIC, HEADER, 'ACK', '', ('sim_clock', 'mode_controller'), 's',
+               'lockstep acknowledgement of an outside node (--wait-for): stamp = t(n) of the '
+               'step it has handled, frame_id = its node name; publish it after the step\'s '
+               'commands'),
     ExtraTopic(PROGRESS_TOPIC, CLOCK, 'LOCKSTEP', 'recorder', ('sim_clock',), 's',
                'newest step the recorder holds completely (lockstep flow control)',
                recorded=False),
 )
 
 NODE_NAMES = {'wave': 'wave_source', 'hull': 'hull_dynamics', 'control': 'mode_controller'}
+# names an outside node must not take (foil_<id>, pto_<id> too)
+GRAPH_NODE_NAMES = frozenset({'sim_clock', 'recorder', *NODE_NAMES.values()})
+
+
+def absolute(topic: str, namespace: str = '') -> str:
+    """The topic's full name in a run's namespace ('' or '/ns'): /clock stays /clock."""
+    return topic if topic.startswith('/') else f'{namespace}/{topic}'
 
 
 def node_name(stepper_name: str) -> str:

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import shutil
 import signal
 import sys
 import tempfile
 import time
-from contextlib import nullcontext
 from pathlib import Path
 from typing import Sequence
 
@@ -29,16 +29,25 @@ from wavefoil_twin.errors import (
     Interrupted,
     TwinConfigError,
 )
-from wavefoil_twin.files import check_output_dir, label_dir, to_json
-from wavefoil_twin.ros.graph.domain import domain_lock
+from wavefoil_twin.files import check_output_dir, label_dir, to_json, write_json
+from wavefoil_twin.ros.graph.domain import (
+    LOCAL_DISCOVERY,
+    check_domain_id,
+    check_namespace,
+    domain_lock,
+    requested_domain,
+)
 from wavefoil_twin.ros.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.ros.nodes.params import CLOCK_MODES, DEFAULT_MODEL, resolve_callable
 from wavefoil_twin.ros.nodes.runner import CaughtSignals
 from wavefoil_twin.ros.nodes.sim_clock import CLOCK_RANGES
+from wavefoil_twin.ros.topics import ACK_TOPIC, CLOCK_TOPIC, GRAPH_NODE_NAMES
 from wavefoil_twin.sim.config import check_run_settings
 
 LAYOUTS = ('processes', 'single')
 RUN_DIR_NAME = 'graph_run'        # a failed run's logs, parameters and status, in its bag
+GRAPH_FILE = 'graph.json'         # domain, namespace, --wait-for: how an outside node joins
+NODE_NAME = re.compile(r'[A-Za-z_][A-Za-z0-9_]*\Z')
 
 
 def _settings(cfg_path, overrides, model: str) -> tuple[dict | None, float, float]:
@@ -73,7 +82,8 @@ def check_bag_dir(path: str, overwrite: bool) -> None:
         raise TwinConfigError(f'--bag {str(bag)!r} already holds {", ".join(names[:3])}'
                               f'{" ..." if len(names) > 3 else ""} (give --overwrite to '
                               f'replace it)')
-    foreign = [n for n in names if n != RUN_DIR_NAME and not n.endswith(BAG_FILE_SUFFIXES)]
+    foreign = [n for n in names if n not in (RUN_DIR_NAME, GRAPH_FILE)
+               and not n.endswith(BAG_FILE_SUFFIXES)]
     if foreign:
         raise TwinConfigError(f'--bag {str(bag)!r} holds files that are not a bag\'s '
                               f'({", ".join(foreign[:3])}): not replacing it')
@@ -90,10 +100,6 @@ def _summarize(ts, cfg, wall_s: float, steppers=None) -> dict:
         except (KeyError, TypeError, ValueError, ArithmeticError) as exc:
             return {'summary_error': f'{type(exc).__name__}: {exc}'}
     return {'final': {n: float(ts[n][-1]) for n in ts.names} if len(ts.t_s) else {}}
-
-
-def _late(nodes: list[dict]) -> dict:
-    return {n['node']: n['late_inputs'] for n in nodes if n.get('late_inputs')}
 
 
 def _finish_bag(bag: str | None, error: str | None) -> tuple[str | None, int | None]:
@@ -128,6 +134,7 @@ def run_graph(cfg_path, overrides: Sequence[str] = (), *, layout: str = 'process
               rate: float = 1.0, step_timeout_s: float = 5.0, startup_timeout_s: float = 60.0,
               model: str = DEFAULT_MODEL, node_params: dict | None = None,
               max_wall_s: float | None = None, run_dir=None, domain_id: int | None = None,
+              namespace: str = '', wait_for: Sequence[str] = (), announce: bool = False,
               stop=None, overwrite: bool = False) -> dict:
     """Run the node graph; returns the summary dict ('error' is None on success).
 
@@ -136,15 +143,23 @@ def run_graph(cfg_path, overrides: Sequence[str] = (), *, layout: str = 'process
     anything is refused unless ``overwrite``. node_params: {node name: {parameter: value}}
     (e.g. a foil's spring). run_dir: where the processes layout keeps node logs, parameters and
     status (default: a temporary directory, removed after a run that succeeded and otherwise
-    moved into the bag as graph_run/). domain_id: use this ROS domain (the caller holds its
-    lock) instead of locking a free one. stop: a threading.Event that ends the run early.
-    SIGINT/SIGTERM (in the main thread) end the run alike: bag finished, summary with
-    ``interrupted`` set to the signal's name.
+    moved into the bag as graph_run/). domain_id: run on this ROS domain, locked for the run
+    (TwinConfigError if another process holds it; a caller of this process holding it may pass
+    it on); None: a free private one. namespace: every topic but /clock under it. wait_for:
+    outside nodes whose control/ack each step waits for. announce: print the domain on stderr
+    when the graph starts. stop: a threading.Event that ends the run early. SIGINT/SIGTERM (in
+    the main thread) end the run alike: bag finished, summary with ``interrupted`` set to the
+    signal's name. The run's connection facts (domain, namespace, wait_for) are written to
+    GRAPH_FILE in the run directory as it starts and in the bag after the run.
     """
     if layout not in LAYOUTS:
         raise TwinConfigError(f'layout must be one of {LAYOUTS}, got {layout!r}')
     if mode not in CLOCK_MODES:
         raise TwinConfigError(f'mode must be one of {CLOCK_MODES}, got {mode!r}')
+    namespace = check_namespace(namespace)
+    wait_for = check_wait_for(wait_for)
+    if domain_id is not None:
+        domain_id = check_domain_id(domain_id)
     cfg, cfg_duration, cfg_dt = _settings(cfg_path, overrides, model)
     duration_s = cfg_duration if duration_s is None else float(duration_s)
     dt_s = cfg_dt if dt_s is None else float(dt_s)
@@ -162,25 +177,58 @@ def run_graph(cfg_path, overrides: Sequence[str] = (), *, layout: str = 'process
     if bag is not None:
         check_bag_dir(bag, overwrite)
     own_run_dir = run_dir is None and layout == 'processes'
-    if layout == 'processes':
-        run_dir = Path(run_dir or tempfile.mkdtemp(prefix='wavefoil_graph_'))
-    try:
-        with CaughtSignals() as signals:
-            summary = _run(cfg_path, overrides, cfg, layout=layout, model=model, bag=bag,
-                           run_dir=run_dir, clock=clock, dt_s=dt_s, mode=mode,
-                           node_params=node_params, max_wall_s=max_wall_s,
-                           domain_id=domain_id, stop=stop, signals=signals)
-    except BaseException:
-        _keep_run_dir(run_dir, own_run_dir, True, bag)
-        raise
+    with domain_lock(domain_id) as domain:
+        if layout == 'processes':
+            run_dir = Path(run_dir or tempfile.mkdtemp(prefix='wavefoil_graph_'))
+        joined = {'domain_id': domain, 'namespace': namespace or '/', 'wait_for': wait_for,
+                  'ack_topic': f'{namespace}/{ACK_TOPIC}', 'clock_topic': CLOCK_TOPIC,
+                  'ros_automatic_discovery_range': LOCAL_DISCOVERY[
+                      'ROS_AUTOMATIC_DISCOVERY_RANGE'], 'mode': mode, 'layout': layout,
+                  'dt_s': dt_s, 'bag_path': bag}
+        try:
+            with CaughtSignals() as signals:
+                summary = _run(cfg_path, overrides, cfg, layout=layout, model=model, bag=bag,
+                               run_dir=run_dir, clock=clock, dt_s=dt_s, mode=mode,
+                               node_params=node_params, max_wall_s=max_wall_s, joined=joined,
+                               announce=announce, stop=stop, signals=signals)
+        except BaseException:
+            _keep_run_dir(run_dir, own_run_dir, True, bag)
+            raise
+    if bag is not None and Path(bag).is_dir():
+        write_json(Path(bag) / GRAPH_FILE, joined)
     failed = summary['error'] is not None
     summary['run_dir'] = str(_keep_run_dir(run_dir, own_run_dir, failed, bag) or '') or None
     summary['log_dir'] = str(Path(summary['run_dir']) / 'logs') if summary['run_dir'] else None
     return summary
 
 
+def check_wait_for(names: Sequence[str]) -> list[str]:
+    """--wait-for: distinct ROS node names, none of them a graph node's."""
+    out = []
+    for name in names or ():
+        if not NODE_NAME.match(name) or name in GRAPH_NODE_NAMES:
+            raise TwinConfigError(
+                f'--wait-for takes outside node names (letters, digits, _; not starting with a '
+                f'digit; not one of the graph\'s {", ".join(sorted(GRAPH_NODE_NAMES))}), '
+                f'got {name!r}')
+        if name in out:
+            raise TwinConfigError(f'--wait-for names {name!r} twice')
+        out.append(name)
+    return out
+
+
+def announce_start(joined: dict) -> None:
+    """One line on stderr as the graph starts: where an outside node joins it."""
+    wait = f"; waiting each step for {', '.join(joined['wait_for'])} on " \
+           f"{joined['ack_topic']}" if joined['wait_for'] else ''
+    print(f"graph starting on ROS domain {joined['domain_id']}, namespace "
+          f"{joined['namespace']}: join with ROS_DOMAIN_ID={joined['domain_id']} "
+          f"ROS_AUTOMATIC_DISCOVERY_RANGE={joined['ros_automatic_discovery_range']}{wait}",
+          file=sys.stderr, flush=True)
+
+
 def _run(cfg_path, overrides, cfg, *, layout, model, bag, run_dir, clock, dt_s, mode,
-         node_params, max_wall_s, domain_id, stop, signals) -> dict:
+         node_params, max_wall_s, joined, announce, stop, signals) -> dict:
     """Build the model once, start the layout, finish the bag and summarize."""
     from wavefoil_twin.sim.model import strip_cache_dir
     cache = run_dir / 'vessel' if run_dir is not None else None
@@ -188,24 +236,30 @@ def _run(cfg_path, overrides, cfg, *, layout, model, bag, run_dir, clock, dt_s, 
         steppers = list(resolve_callable(model)(str(cfg_path), list(overrides)))
     if bag is not None and Path(bag).exists():          # --overwrite, checked above
         shutil.rmtree(bag)
+    domain, namespace = joined['domain_id'], joined['namespace']
     common = {'config_file': str(cfg_path), 'overrides': list(overrides), 'model': model,
-              'dt_s': dt_s, 'mode': mode, 'vessel_cache': str(cache) if cache else ''}
+              'dt_s': dt_s, 'mode': mode, 'vessel_cache': str(cache) if cache else '',
+              'wait_for': list(joined['wait_for'])}
+    if run_dir is not None:
+        write_json(run_dir / GRAPH_FILE, joined)
+    if announce:
+        announce_start(joined)
     wall0 = time.monotonic()
-    with (nullcontext(domain_id) if domain_id is not None else domain_lock()) as domain:
-        kw = dict(steppers=steppers, domain=domain, common=common, clock=clock, bag_dir=bag,
-                  node_params=node_params, max_wall_s=max_wall_s, stop=stop, signals=signals)
-        if signals.received:
-            result = {'clock': {}, 'nodes': [], 'recorder': None,
-                      'error': f'interrupted by {signals.received}'}
-        elif layout == 'single':
-            from wavefoil_twin.ros.graph.inprocess import run_in_process
-            result = run_in_process(**kw)
-        else:
-            from wavefoil_twin.ros.graph.multiprocess import run_processes
-            result = run_processes(run_dir=run_dir, **kw)
+    kw = dict(steppers=steppers, domain=domain, common=common, clock=clock, bag_dir=bag,
+              node_params=node_params, max_wall_s=max_wall_s, stop=stop, signals=signals,
+              namespace='' if namespace == '/' else namespace)
+    if signals.received:
+        result = {'clock': {}, 'nodes': [], 'recorder': None,
+                  'error': f'interrupted by {signals.received}'}
+    elif layout == 'single':
+        from wavefoil_twin.ros.graph.inprocess import run_in_process
+        result = run_in_process(**kw)
+    else:
+        from wavefoil_twin.ros.graph.multiprocess import run_processes
+        result = run_processes(run_dir=run_dir, **kw)
     status = result['clock'] or {}
     error, repaired = _finish_bag(bag, result['error'])
-    ts = timeseries_from_bag(bag, steppers, dt_s, error=error) if (
+    ts = timeseries_from_bag(bag, steppers, dt_s, error=error, namespace=kw['namespace']) if (
         bag is not None and any(Path(bag).glob('*.mcap'))) else None
     wall = status.get('wall_s') or 0.0
     summary = _summarize(ts, cfg, wall, steppers) if ts is not None else {}
@@ -217,8 +271,10 @@ def _run(cfg_path, overrides, cfg, *, layout, model, bag, run_dir, clock, dt_s, 
         'sim_s': status.get('sim_s', 0.0), 'wall_s': wall,
         'real_time_factor': status.get('sim_s', 0.0) / wall if wall > 0 else 0.0,
         'launcher_wall_s': time.monotonic() - wall0, 'bag_path': bag,
-        'late_inputs': _late(result['nodes']), 'missing_nodes': status.get('missing', []),
-        'domain_id': domain, 'recorder': result.get('recorder'), 'bag_repaired': repaired,
+        'late_steps': status.get('late_steps', 0), 'late_inputs': status.get('late_by', {}),
+        'missing_nodes': status.get('missing', []),
+        'domain_id': domain, 'namespace': namespace, 'wait_for': joined['wait_for'],
+        'recorder': result.get('recorder'), 'bag_repaired': repaired,
         'nodes': result['nodes'], 'pids': result.get('pids', []),
         'exit_codes': result.get('exit_codes', {})})
     summary['timeseries'] = ts
@@ -233,6 +289,27 @@ def add_layout_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument('--single-process', dest='layout', action='store_const', const='single',
                        help='every node in this process on one EventsExecutor')
     parser.set_defaults(layout='processes')
+
+
+def add_join_arguments(parser: argparse.ArgumentParser) -> None:
+    """--domain-id, --namespace, --wait-for: how outside nodes join the graph (graph and
+    mission --graph)."""
+    parser.add_argument('--domain-id', default=None, metavar='N',
+                        help='ROS domain 0-101 to run on (default: ROS_DOMAIN_ID if set, else a '
+                        'free private one); printed on stderr as the graph starts')
+    parser.add_argument('--namespace', default='', metavar='NS',
+                        help='put every topic but /clock under NS')
+    parser.add_argument('--wait-for', nargs='+', default=[], metavar='NAME',
+                        help='outside nodes that acknowledge every step on control/ack '
+                        '(std_msgs/Header, stamp t(n), frame_id NAME): each step waits for them')
+
+
+def join_options(args: argparse.Namespace) -> dict:
+    """run_graph's domain_id, namespace and wait_for from the options and the environment,
+    checked (TwinConfigError) before anything starts."""
+    return {'domain_id': requested_domain(args.domain_id),
+            'namespace': check_namespace(args.namespace),
+            'wait_for': check_wait_for(args.wait_for)}
 
 
 def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
@@ -258,6 +335,7 @@ def add_graph_arguments(parser: argparse.ArgumentParser) -> None:
                         f'the bag as {RUN_DIR_NAME}/)')
     parser.add_argument('--overwrite', action='store_true',
                         help='replace the bag directory if it holds an earlier bag')
+    add_join_arguments(parser)
 
 
 def print_summary(summary: dict) -> None:
@@ -265,8 +343,10 @@ def print_summary(summary: dict) -> None:
     print(f"{summary['layout']} {summary['mode']}: {summary['steps']} steps, "
           f"{summary['sim_s']:.2f} s sim in {summary['wall_s']:.2f} s wall "
           f"(x{summary['real_time_factor']:.1f} real time), bag {summary['bag_path']}")
-    if summary['late_inputs']:
-        print(f"late inputs: {summary['late_inputs']}")
+    if summary['late_steps']:
+        waited = ', '.join(f'{n} {c}' for n, c in sorted(summary['late_inputs'].items()))
+        print(f"late steps: {summary['late_steps']} of {summary['steps']} went out more than "
+              f"a step behind the wall clock (waiting for: {waited})")
     if summary['bag_repaired'] is not None:
         print(f"the recorder did not close the bag: rewritten with its "
               f"{summary['bag_repaired']} complete messages")
@@ -282,7 +362,8 @@ def graph_command(args: argparse.Namespace) -> int:
     summary = run_graph(args.config, args.overrides, layout=args.layout, mode=args.mode,
                         duration_s=args.duration, dt_s=args.dt, bag_dir=args.bag,
                         rate=args.rate, step_timeout_s=args.step_timeout,
-                        model=args.model, run_dir=args.run_dir, overwrite=args.overwrite)
+                        model=args.model, run_dir=args.run_dir, overwrite=args.overwrite,
+                        announce=True, **join_options(args))
     summary.pop('timeseries', None)
     if args.json:
         print(to_json(summary, indent=1))

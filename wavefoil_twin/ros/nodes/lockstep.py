@@ -6,11 +6,13 @@ this node with a fixed stepper name and, where it has them, its own physics para
 from __future__ import annotations
 
 import importlib
-from typing import Sequence
+from typing import Callable, Sequence
 
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Header
 
 from wavefoil_twin.errors import IntegrationError
 from wavefoil_twin.files import write_json
@@ -19,7 +21,7 @@ from wavefoil_twin.ros.codec import TopicCodec
 from wavefoil_twin.ros.nodes import params
 from wavefoil_twin.ros.nodes.fast_paths import raw_publisher, sim_time_setter
 from wavefoil_twin.ros.nodes.lockstep_core import LockstepCore
-from wavefoil_twin.ros.topics import CLOCK_TOPIC, build_topics, node_name
+from wavefoil_twin.ros.topics import ACK_TOPIC, CLOCK_TOPIC, build_topics, node_name
 
 _CLASSES: dict[str, type] = {}
 
@@ -32,8 +34,21 @@ def message_class(type_name: str) -> type:
     return _CLASSES[type_name]
 
 
+def declare_wait_for(node) -> None:
+    """The outside nodes whose control/ack each step waits for (--wait-for)."""
+    node.declare_parameter('wait_for', Parameter.Type.STRING_ARRAY, params.start_up(
+        'outside node names: each step waits for their control/ack (empty: none)'))
+
+
 class LockstepNode(Node):
-    """Runs one stepper on the sim clock (see lockstep_core for the rule)."""
+    """Runs one stepper on the sim clock (see lockstep_core for the rule).
+
+    A node that takes outside commands sets ``takes_commands`` and hands each command to
+    ``take_command(apply)``: with --wait-for it then holds step n + 1 until it holds every
+    outside node's ack of t(n), and applies the commands received before those acks first.
+    """
+
+    takes_commands = False
 
     def __init__(self, stepper_name: str, node_name_: str | None = None, *,
                  steppers: Sequence | None = None, **kwargs):
@@ -43,6 +58,7 @@ class LockstepNode(Node):
         params.hold_sim_time(self)
         self.add_on_set_parameters_callback(self._check_params)
         params.declare_common(self)
+        declare_wait_for(self)
         self.declare_physics()
         stepper_name = self.stepper_name_from_params(stepper_name)
         self.stepper_name = stepper_name
@@ -57,11 +73,9 @@ class LockstepNode(Node):
         needed = set(self.stepper.input_signals) - set(self.stepper.output_signals)
         inputs = {s.name: [f for f in s.signals if f in needed] for s in specs
                   if s.publisher != stepper_name and needed & set(s.signals)}
-        realtime = self.get_parameter('mode').value == 'realtime'
-        held = {k: v for st in all_steppers if st is not self.stepper
-                for k, v in st.initial_outputs().items() if k in needed} if realtime else None
+        gates = params.string_array(self, 'wait_for') if self.takes_commands else []
         self.core = LockstepCore(self.stepper, self.get_parameter('dt_s').value, inputs,
-                                 realtime=realtime, held=held)
+                                 gates=gates)
         self._out = [(TopicCodec(s), raw_publisher(self.create_publisher(
             message_class(s.type_name), s.name, qos.BY_NAME[s.qos]))) for s in mine]
         for s in specs:
@@ -71,6 +85,8 @@ class LockstepNode(Node):
                                          self._input_callback(s.name, codec),
                                          qos.BY_NAME[s.qos], raw=True)
         self.create_subscription(Clock, CLOCK_TOPIC, self._on_tick, qos.CLOCK, raw=True)
+        if self.takes_commands:
+            self.create_subscription(Header, ACK_TOPIC, self._on_ack, qos.ACK, raw=True)
         # The node's clock follows the ticks (use_sim_time): set by each tick where rclpy lets
         # the node drop its TimeSource's own /clock subscription, else by that TimeSource.
         self._set_time = sim_time_setter(self)
@@ -117,6 +133,15 @@ class LockstepNode(Node):
                 self._run(self.core.on_input, topic, stamp, values)
         return callback
 
+    def take_command(self, apply: Callable[[int], None]) -> int:
+        """Queue an outside command: ``apply(step)`` runs just before the step it applies from
+        (returned; lockstep_core says which)."""
+        return self.core.command(apply)
+
+    def _on_ack(self, data: bytes) -> None:
+        if self.failed is None:
+            self._run(self.core.on_ack, cdr.frame_id(data), cdr.stamp_ns(data))
+
     def _on_tick(self, data: bytes) -> None:
         if self.failed is None:
             stamp = cdr.stamp_ns(data)
@@ -141,9 +166,9 @@ class LockstepNode(Node):
                 publish(codec.encode(k * dt_ns, outputs))
 
     def status(self) -> dict:
-        """Late inputs per topic, steps done and error (for the run summary)."""
+        """Steps done and error (for the run summary)."""
         return {'node': self.get_name(), 'stepper': self.stepper_name, 'steps': self.core.n,
-                'late_inputs': dict(self.core.late), 'error': self.failed,
+                'error': self.failed,
                 'non_finite': self.non_finite}
 
     def write_status(self) -> None:

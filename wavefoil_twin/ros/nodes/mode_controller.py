@@ -1,9 +1,10 @@
 """Mode controller node: the control stepper plus the autopilot command topics.
 
 /control/mode (std_msgs/String), /control/speed_setpoint, /control/pto_damping and
-/control/rudder_angle (std_msgs/Float64) call the stepper's command(); an invalid command is
-rejected with the reason logged and the previous command stays in force. Commands take effect
-from the next macro step.
+/control/rudder_angle (std_msgs/Float64) call the stepper's command() just before the step
+they apply from (LockstepNode.take_command: the next step, or with --wait-for the step after
+the outside nodes' next ack); an invalid command is rejected with the reason logged and the
+previous command stays in force.
 """
 from std_msgs.msg import Float64, String
 
@@ -24,6 +25,8 @@ STEPPER = 'control'
 class ModeControllerNode(LockstepNode):
     """Lockstep node of the 'control' stepper that takes commands between steps."""
 
+    takes_commands = True
+
     def __init__(self, **kwargs):
         super().__init__(STEPPER, **kwargs)
         self.accepted: list[tuple[str, object]] = []
@@ -41,6 +44,9 @@ class ModeControllerNode(LockstepNode):
                                  qos.COMMAND)
 
     def _command(self, key: str, value) -> None:
+        self.take_command(lambda step: self._apply(key, value, step))
+
+    def _apply(self, key: str, value, step: int) -> None:
         try:
             self.stepper.command(**{key: value})
         except (TwinConfigError, TypeError, ValueError) as exc:
@@ -48,8 +54,8 @@ class ModeControllerNode(LockstepNode):
             self.get_logger().warning(f'rejected {key}={value!r}: {exc}; previous command kept')
             return
         self.accepted.append((key, value))
-        t_s = max(self.core.n, 0) * self.core.dt_s
-        self.get_logger().info(f'{key}={value!r} from step {self.core.n + 1} (t={t_s:.3f} s)')
+        t_s = (step - 1) * self.core.dt_s
+        self.get_logger().info(f'{key}={value!r} from step {step} (t={t_s:.3f} s)')
 
     def status(self) -> dict:
         return {**super().status(), 'accepted': self.accepted,

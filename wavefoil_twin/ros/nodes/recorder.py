@@ -1,9 +1,9 @@
 """Recorder: every topic of the graph into a rosbag2 MCAP directory, stamped with sim time.
 
 Subscriptions are raw (no deserialization): the CDR bytes go straight into the bag. Lockstep
-messages are stamped with their header stamp, /clock with its time and the command topics with
-the newest tick. /recorder/progress tells the clock the newest step held completely, so the
-clock never runs more than qos.RECORDER_WINDOW steps ahead of the bag.
+messages and acks (control/ack) are stamped with their header stamp, /clock with its time and
+the command topics with the newest tick. /recorder/progress tells the clock the newest step
+held completely, so the clock never runs more than qos.RECORDER_WINDOW steps ahead of the bag.
 """
 from __future__ import annotations
 
@@ -23,7 +23,13 @@ from wavefoil_twin.ros.nodes.fast_paths import raw_publisher, sim_time_setter
 from wavefoil_twin.ros.nodes.lockstep import message_class
 from wavefoil_twin.ros.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.ros.nodes.runner import run_node
-from wavefoil_twin.ros.topics import CLOCK_TOPIC, EXTRA_TOPICS, PROGRESS_TOPIC, build_topics
+from wavefoil_twin.ros.topics import (
+    ACK_TOPIC,
+    CLOCK_TOPIC,
+    EXTRA_TOPICS,
+    PROGRESS_TOPIC,
+    build_topics,
+)
 
 # A killed recorder loses only its open chunk (bag_repair recovers the rest): 64 KiB is about
 # 0.2 s of a FLEUR run (341 kB per sim second) where rosbags' 1 MiB chunk would be 3 s.
@@ -70,7 +76,8 @@ class RecorderNode(Node):
         self._encoder = cdr.clock_encoder()
         stamped = set(self.lockstep_topics) | {CLOCK_TOPIC}
         for t, ty, q in bag_topics:
-            kind = 'step' if t in self.lockstep_topics else ('clock' if t in stamped else 'cmd')
+            kind = 'step' if t in self.lockstep_topics else ('clock' if t in stamped else (
+                'ack' if t == ACK_TOPIC else 'cmd'))
             self.create_subscription(message_class(ty), t, self._callback(t, kind),
                                      qos.BY_NAME[q], raw=True)
 
@@ -80,6 +87,10 @@ class RecorderNode(Node):
             def command(data: bytes) -> None:
                 self.writer.write_serialized(name, self.last_tick_ns, data)
             return command
+        if kind == 'ack':     # foreign publishers too, at the step they acknowledge
+            def ack(data: bytes) -> None:
+                self.writer.write_serialized(name, cdr.stamp_ns(data), data)
+            return ack
         # the lockstep encoder (nodes/cdr.py) writes canonical CDR already (checked for every
         # topic in tests/test_topics_cdr.py)
         write, stamp_of, dt_ns = self.writer.canonical_writer(name), cdr.stamp_ns, self.dt_ns

@@ -1,28 +1,39 @@
 """Sim clock: publishes /clock tick t(n+1) once every node (and the recorder) holds step n.
 
-lockstep: as fast as the graph allows, deterministic. realtime: ticks paced to the wall clock
-(times `rate`); nodes then hold late inputs instead of waiting, and the clock waits only when a
-node or the recorder falls qos.REALTIME_SLACK steps behind (an overloaded machine runs slower
-than real time rather than lose samples). Either way a node that stops
-answering for step_timeout_s ends the run with a report naming it (status_file).
+The barrier for tick t(n+1): every stepper node has published its step-n output, the recorder
+holds step n - RECORDER_WINDOW, and every outside node named in ``wait_for`` has published
+control/ack stamped t(n). lockstep: ticks as fast as the barrier allows. realtime: the same
+schedule paced to the wall clock (times ``rate``): a tick goes out when it is due AND the
+barrier is met, so the physics is the lockstep run's; a tick that goes out more than
+LATE_TOLERANCE behind the wall clock is counted late, with the node the clock waited for last
+(``late_steps``, ``late_by``). Either way a node that stops answering for step_timeout_s ends
+the run with a report naming it (status_file).
 """
 from __future__ import annotations
 
 import time
+from collections import Counter
 from typing import Sequence
 
 from rclpy.node import Node
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Header
 
 from wavefoil_twin.files import write_json
 from wavefoil_twin.ros import cdr, qos
 from wavefoil_twin.ros.nodes import params
 from wavefoil_twin.ros.nodes.fast_paths import raw_publisher
-from wavefoil_twin.ros.nodes.lockstep import message_class
+from wavefoil_twin.ros.nodes.lockstep import declare_wait_for, message_class
 from wavefoil_twin.ros.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.ros.nodes.runner import run_node
-from wavefoil_twin.ros.topics import CLOCK_TOPIC, PROGRESS_TOPIC, build_topics, node_name
+from wavefoil_twin.ros.topics import (
+    ACK_TOPIC,
+    CLOCK_TOPIC,
+    PROGRESS_TOPIC,
+    build_topics,
+    node_name,
+)
 from wavefoil_twin.sim.config import MAX_DURATION_S, check_run_settings
 
 RECORDER = 'recorder'
@@ -46,8 +57,19 @@ def primary_topics(steppers: Sequence) -> dict[str, str]:
     return out
 
 
+def late_tolerance_s(dt_s: float, rate: float) -> float:
+    """How far behind the wall clock a realtime tick may go out and still be on time [s]:
+    one step, at least the pace timer's period twice."""
+    return max(dt_s / rate, 2.0 * pace_period_s(dt_s, rate))
+
+
+def pace_period_s(dt_s: float, rate: float) -> float:
+    """The realtime pace timer's period [s]: half a step, within [1, 5] ms."""
+    return min(max(0.5 * dt_s / rate, 0.001), 0.005)
+
+
 class SimClockNode(Node):
-    """The lockstep barrier and the run's watchdog."""
+    """The lockstep barrier, the realtime pacing and the run's watchdog."""
 
     def __init__(self, *, steppers: Sequence | None = None, **kwargs):
         super().__init__(kwargs.pop('node_name', 'sim_clock'), **kwargs)
@@ -59,6 +81,7 @@ class SimClockNode(Node):
             self.declare_parameter(name, default, params.float_descriptor(description, low, high))
         self.declare_parameter('wait_for_recorder', True, params.start_up(
             'hold each tick until the recorder holds the step before last'))
+        declare_wait_for(self)
         all_steppers = list(steppers) if steppers is not None else params.build_from_params(self)
         g = self.get_parameter
         self.dt_s = g('dt_s').value
@@ -69,7 +92,8 @@ class SimClockNode(Node):
         self.step_timeout_s = g('step_timeout_s').value
         self.startup_timeout_s = g('startup_timeout_s').value
         self.watch = primary_topics(all_steppers)
-        self.seen = {n: -1 for n in self.watch}
+        self.outside = params.string_array(self, 'wait_for')
+        self.seen = {n: -1 for n in [*self.watch, *self.outside]}
         if g('wait_for_recorder').value:
             self.seen[RECORDER] = -1
         self.changed = {n: time.monotonic() for n in self.seen}
@@ -81,6 +105,10 @@ class SimClockNode(Node):
         self.wall_start = time.monotonic()
         self.wall_first_step: float | None = None
         self.wall_end: float | None = None
+        self.late_steps = 0
+        self.late_by: Counter = Counter()
+        self._tolerance_s = late_tolerance_s(self.dt_s, self.rate)
+        self._completed_by, self._met_at = 'sim_clock', 0.0
         self._encoder = cdr.clock_encoder()
         self._publish = raw_publisher(self.create_publisher(Clock, CLOCK_TOPIC, qos.CLOCK))
         for name, topic in self.watch.items():
@@ -90,17 +118,37 @@ class SimClockNode(Node):
         if RECORDER in self.seen:
             self.create_subscription(Clock, PROGRESS_TOPIC, self._seen_callback(RECORDER),
                                      qos.LOCKSTEP, raw=True)
+        self._ack_callbacks = {n: self._seen_callback(n) for n in self.outside}
+        self.create_subscription(Header, ACK_TOPIC, self._on_ack, qos.ACK, raw=True)
         self.create_timer(0.05, self._watchdog)
         if self.realtime:
-            self.create_timer(min(self.dt_s / self.rate, 0.01), self._pace)
+            self.create_timer(pace_period_s(self.dt_s, self.rate), self._advance)
         self._tick(0)
 
     def _tick(self, n: int) -> None:
+        now = time.monotonic()
+        if self.realtime and n > 0:
+            lag = now - self._due(n)
+            if lag > self._tolerance_s:
+                self.late_steps += 1
+                held = self._met_at - self._due(n) > self._tolerance_s
+                self.late_by[self._completed_by if held else 'sim_clock'] += 1
         self.n = n
         # the barrier for tick n + 1, kept as a count so that each sample costs O(1)
         self._behind = sum(1 for name, k in self.seen.items() if k < n - self._window[name])
-        self._last_tick = time.monotonic()
+        self._completed_by, self._met_at = 'sim_clock', now
+        self._last_tick = now
         self._publish(self._encoder.encode(n * self.dt_ns, ()))
+
+    def _due(self, n: int) -> float:
+        """Wall time [s, monotonic] tick n is due in realtime mode (tick 1 one step after
+        every node held t = 0)."""
+        return self.wall_first_step + n * self.dt_s / self.rate
+
+    def _on_ack(self, data: bytes) -> None:
+        callback = self._ack_callbacks.get(cdr.frame_id(data))
+        if callback is not None:
+            callback(data)
 
     def _seen_callback(self, name: str):
         window = self._window[name]
@@ -113,6 +161,8 @@ class SimClockNode(Node):
                 self.changed[name] = time.monotonic()
                 if old < self.n - window <= k:
                     self._behind -= 1
+                    if self._behind == 0:
+                        self._completed_by, self._met_at = name, self.changed[name]
                 self._advance()
         return callback
 
@@ -123,20 +173,15 @@ class SimClockNode(Node):
             if min(self.seen.values()) < 0:
                 return            # every node, the recorder too, must hold t=0 first
             self.wall_first_step = time.monotonic()
-        if not self.realtime:
+        if self.realtime:
+            now = time.monotonic()
+            while self.n < self.n_steps and self._behind == 0 and now >= self._due(self.n + 1):
+                self._tick(self.n + 1)
+        else:
             while self.n < self.n_steps and self._behind == 0:
                 self._tick(self.n + 1)
         if self.n == self.n_steps and min(self.seen.values()) >= self.n_steps:
             self._finish(None)
-
-    def _pace(self) -> None:
-        if self.finished.done() or self.wall_first_step is None:
-            return
-        due = int((time.monotonic() - self.wall_first_step) * self.rate / self.dt_s)
-        limit = min(due, self.n_steps, min(self.seen.values()) + qos.REALTIME_SLACK)
-        while self.n < limit:
-            self._tick(self.n + 1)
-        self._advance()
 
     def _watchdog(self) -> None:
         if self.finished.done():
@@ -147,10 +192,7 @@ class SimClockNode(Node):
                 late = [n for n, k in self.seen.items() if k < 0]
                 self._fail(late, f'no t=0 output within {self.startup_timeout_s} s')
             return
-        if self.realtime:
-            late = [n for n, k in self.seen.items()
-                    if k < self.n and now - self.changed[n] > self.step_timeout_s]
-        elif now - self._last_tick > self.step_timeout_s:
+        if now - self._last_tick > self.step_timeout_s:
             late = [n for n, k in self.seen.items() if k < self.n - self._window[n]
                     or (self.n == self.n_steps and k < self.n)]
         else:
@@ -160,9 +202,16 @@ class SimClockNode(Node):
 
     def _fail(self, nodes: list[str], why: str) -> None:
         self.missing = sorted(nodes)
-        self._finish(f'{why}: {", ".join(self.missing)} stopped answering')
+        names = ', '.join(self._describe(n) for n in self.missing)
+        self._finish(f'{why}: {names} stopped answering')
         self.get_logger().error(self.failed)
 
+    def _describe(self, name: str) -> str:
+        if name not in self.outside:
+            return name
+        k = max(self.seen[name] + 1, 0)
+        return (f"{name} (outside node of --wait-for: no {self.resolve_topic_name(ACK_TOPIC)} "
+                f"stamped t={k * self.dt_s:.3f} s)")
     def _finish(self, error: str | None) -> None:
         self.failed = error
         self.wall_end = time.monotonic()
@@ -177,7 +226,8 @@ class SimClockNode(Node):
                 'dt_s': self.dt_s, 'sim_s': max(steps, 0) * self.dt_s, 'wall_s': wall,
                 'completed': self.failed is None and steps >= self.n_steps,
                 'error': self.failed, 'missing': self.missing, 'mode':
-                'realtime' if self.realtime else 'lockstep'}
+                'realtime' if self.realtime else 'lockstep', 'wait_for': self.outside,
+                'late_steps': self.late_steps, 'late_by': dict(self.late_by)}
 
     def write_status(self) -> None:
         path = self.get_parameter('status_file').value
