@@ -36,8 +36,8 @@ and moves with the current (positions through the water; without a current it is
 `hull` is the hull's body frame at the LCG: x forward, y to port, z up (surge, sway, heave and
 the rates). Pitch eta5 is about +y, bow down positive (thesis 3.1); yaw about +z,
 counter-clockwise from east. On the thesis' line (heading east) head waves travel toward -x.
-All names are relative (resolved in the run's namespace, `/` by default). Every float64 signal
-travels bit-exactly.
+All names but `/clock` are relative (resolved in the run's namespace: `/` by default,
+`--namespace NS`). Every float64 signal travels bit-exactly.
 
 Rate: lockstep topics carry one message per macro step, stamped t(n) = n dt in sim time
 (100 Hz of sim time at dt = 0.01 s; in lockstep mode faster than real time). The first message
@@ -50,10 +50,67 @@ QoS profiles (`wavefoil_twin/ros/qos.py`):
 
 {qos}
 
+{connecting}
+
 ## Summary
 
 | topic | type | QoS | publisher | subscribers |
 |---|---|---|---|---|"""
+
+_CONNECTING = """## Connecting an outside node
+
+An autopilot, a test harness or a hardware bridge joins the graph as an ordinary rclpy node
+(`wavefoil_twin.autopilot` does all of this for a Python autopilot; `scripts/example_autopilot.py`
+is one).
+
+- **Domain and discovery.** Every run owns a DDS domain: a free private one by default, or the
+  one given by `--domain-id N` (0-101) or an explicit `ROS_DOMAIN_ID` (locked as well, so a
+  second twin run on it is refused). Discovery is kept on this machine. As the graph starts,
+  before its first step, one line on stderr says where to join:
+  `graph starting on ROS domain N, namespace /: join with ROS_DOMAIN_ID=N
+  ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`; the same facts (`domain_id`, `namespace`,
+  `wait_for`, `ack_topic`) are in `graph.json` in the run directory as the run starts and in the
+  bag afterwards. Start the outside node with both variables set that way.
+- **Names.** Topic names below are relative. `--namespace NS` puts every topic under `/NS`
+  except `/clock`, which stays global: start the outside node in that namespace
+  (`--ros-args -r __ns:=/NS`) and use the relative names. Sim time is `/clock`, t(n) = n dt;
+  set `use_sim_time` true.
+- **QoS depth.** Subscribe to the per-step topics with their profile (LOCKSTEP: reliable,
+  transient-local, keep-last 64). Without `--wait-for` a lockstep graph runs far faster than
+  real time: a subscriber with a smaller depth loses samples when it falls behind, and a
+  volatile one misses those published before it matched. Publish commands with COMMAND
+  (reliable, volatile, keep-last 10) and acknowledgements with ACK (reliable, transient-local,
+  keep-last 64: a volatile publisher does not connect to the graph's transient-local
+  subscribers).
+- **A command published before matching is lost.** COMMAND is volatile: nothing is kept for a
+  subscription that matches later. Wait until the publisher has matched the twin's subscriber
+  (`publisher.get_subscription_count() >= 1`: the mode_controller; the recorder makes it 2)
+  before the first command.
+- **When a command takes effect.** Without `--wait-for`, from the next step the node that takes
+  it computes after it arrives: a matter of wall timing. With `--wait-for NAME`, exactly: handle
+  step n (read the outputs stamped t(n)), publish the step's commands, THEN acknowledge t(n);
+  the commands apply from step n + 1 (the first outputs to show them are stamped t(n+1), e.g.
+  `control/state`). A command published after the ack of t(n) applies from step n + 2. Several
+  commands for one step apply in the order they arrive; a command the controller rejects
+  (unknown mode, a negative damping) is logged and the previous one stays in force.
+- **The heave-lock ramp.** A mode change takes effect at its step (`control/state` `mode`), but
+  the foils' heave lock moves between 0 (free) and 1 (locked) over `control.transition_s`
+  (2 s in FLEUR: 200 steps at dt 0.01 s; `control/state` `heave_lock`), and the PTO damping
+  command follows at `control.damping_rate_n_s_m_per_s`; the rudder follows a rudder command at
+  its rate limit (`hull/state` `rudder_angle_rad`). Judge a command by those, not by the next
+  step's motion.
+- **`--wait-for NAME ...` and the ack.** Each named node publishes `control/ack`
+  (`std_msgs/Header`: `stamp` = t(n) of the step it has handled, `frame_id` = its node name, the
+  NAME given) once per step, from t = 0. The clock publishes t(n+1) only when every named node
+  has acknowledged t(n), and the nodes that take commands hold step n + 1 until they hold those
+  acks too. The graph starts stepping once every named node has acknowledged t = 0 (within
+  60 s); a named node silent for `--step-timeout` seconds ends the run with exit status 4 and a
+  message naming it and the ack it was waiting for. With the same outside node, two runs record
+  the same bag.
+- **Real time.** `--mode realtime --rate R` runs the same schedule paced to the wall clock (a
+  tick goes out when it is due and the barrier above is met), so the physics is the lockstep
+  run's; the summary counts the steps that went out more than a step behind the wall clock
+  (`late_steps`) and the node the clock waited for (`late_inputs`)."""
 
 
 def _row(name, type_name, q, pub, subs) -> str:
@@ -77,9 +134,10 @@ def render(steppers: Sequence, config: str = DOC_CONFIG) -> str:
     """The whole msg_docs/topics.md text for a model's steppers."""
     specs = build_topics(steppers)
     watched = set(primary_topics(steppers).values())
-    qos_lines = '\n'.join(f'- {qos.describe(n)}' for n in ('LOCKSTEP', 'COMMAND', 'LATCHED'))
+    qos_lines = '\n'.join(f'- {qos.describe(n)}' for n in ('LOCKSTEP', 'COMMAND', 'ACK',
+                                                               'LATCHED'))
     qos_lines += '\n- CLOCK: the same profile as LOCKSTEP'
-    out = [_HEAD.format(config=config, qos=qos_lines)]
+    out = [_HEAD.format(config=config, qos=qos_lines, connecting=_CONNECTING)]
     for e in EXTRA_TOPICS:
         out.append(_row(e.name, e.type_name, e.qos, e.publisher, _extra_subscribers(e, steppers)))
     for s in specs:
