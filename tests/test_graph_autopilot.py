@@ -1,7 +1,9 @@
-"""The example autopilot drives the real-time graph: mode switch obeyed and recorded.
+"""Outside autopilots in their own processes drive the graph in lockstep (--wait-for).
 
-The run starts in propulsion (foils locked in heave) and the autopilot switches to recovery when
-the speed passes a threshold: the heave lock releases mid-run.
+The example autopilot (scripts/example_autopilot.py, on wavefoil_twin.autopilot) switches the
+controller from propulsion to recovery the step after the speed passes a threshold, the same
+step in two runs, whose decoded bags are equal. A plain rclpy node that knows only the
+documented topics (no project imports) switches modes and steers with the rudder.
 """
 import math
 import os
@@ -13,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 from rclpy.serialization import deserialize_message
-from std_msgs.msg import String
+from std_msgs.msg import Float64, Header, String
 
 from wavefoil_twin.bags.series import iter_raw
 from wavefoil_twin.ros.graph.domain import domain_lock, graph_env
@@ -24,9 +26,11 @@ THRESHOLD = 0.05
 START, TARGET = 'propulsion', 'recovery'
 
 
-def graph_with_outside_node(tmp_path, argv, overrides, duration_s, log_name):
-    """Run the real-time FLEUR graph (single process, a domain of its own) while an outside
-    rclpy process ``argv`` runs beside it; the outside process is always ended (bounded)."""
+def graph_with_outside_node(tmp_path, argv, overrides, duration_s, log_name, wait_for,
+                            stop_signal=signal.SIGINT, bag='bag'):
+    """Run the lockstep FLEUR graph (single process, a domain of its own) waiting each step
+    for the outside rclpy process ``argv``, which is always ended (bounded); returns the
+    summary and the outside process's exit status."""
     result = {}
     with domain_lock() as domain:
         env = graph_env(domain)
@@ -37,58 +41,93 @@ def graph_with_outside_node(tmp_path, argv, overrides, duration_s, log_name):
                                        start_new_session=True)
         try:
             thread = threading.Thread(target=lambda: result.update(run_graph(
-                'config/fleur.yaml', overrides, layout='single', mode='realtime', rate=2.0,
-                duration_s=duration_s, dt_s=0.01, bag_dir=tmp_path / 'bag', domain_id=domain,
-                max_wall_s=60, step_timeout_s=30.0)))
+                'config/fleur.yaml', overrides, layout='single', duration_s=duration_s,
+                dt_s=0.01, bag_dir=tmp_path / bag, domain_id=domain, wait_for=wait_for,
+                max_wall_s=90, step_timeout_s=20.0)))
             thread.start()
-            thread.join(90)
+            thread.join(120)
         finally:
-            os.killpg(outside.pid, signal.SIGINT)
+            os.killpg(outside.pid, stop_signal)
             try:
-                outside.wait(10)
+                code = outside.wait(10)
             except subprocess.TimeoutExpired:
                 os.killpg(outside.pid, signal.SIGKILL)
-                outside.wait(5)
+                code = outside.wait(5)
     assert not thread.is_alive()
-    assert result['error'] is None, result['error']
-    return result
+    assert result['error'] is None, (result['error'], (tmp_path / log_name).read_text())
+    return result, code
 
 
-def test_autopilot_switches_the_controller_to_recovery(tmp_path):
-    result = graph_with_outside_node(
-        tmp_path, [str(ROOT / 'scripts' / 'example_autopilot.py'), '--ros-args', '-p',
-                   f'speed_threshold_m_s:={THRESHOLD}', '-p', f'target_mode:={TARGET}'],
-        [f'control.mode={START}'], 7.0, 'autopilot.log')
-    log = (tmp_path / 'autopilot.log').read_text()
-    assert f'mode -> {TARGET}' in log, log
-    commands = [(stamp, deserialize_message(data, String).data)
-                for _, stamp, data in iter_raw(tmp_path / 'bag', ['/control/mode'])]
-    assert [c[1] for c in commands] == [TARGET]                # the bag recorded the switch
-    ts = result['timeseries']
-    mode, speed = ts['control.mode'], ts['hull.surge_speed_m_s']
-    first_fast = int((speed > THRESHOLD).argmax())
-    switch = int((mode == 1.0).argmax())
-    assert mode[0] == 0.0 and mode[-1] == 1.0                  # propulsion -> recovery
-    assert first_fast < switch < len(mode) - 1
-    assert abs(commands[0][0] * 1e-9 - ts.t_s[switch]) < 0.5   # obeyed right after the command
-    ctrl = next(n for n in result['nodes'] if n['node'] == 'mode_controller')
-    assert [list(a) for a in ctrl['accepted']] == [['mode', TARGET]]
+def commands(bag, topic, kind):
+    return [(stamp, deserialize_message(data, kind).data)
+            for _, stamp, data in iter_raw(bag, [topic])]
 
 
-HELM = '''
+def test_autopilot_switches_the_controller_to_recovery_the_same_step_twice(tmp_path):
+    runs = []
+    for i, stop in enumerate((signal.SIGINT, signal.SIGTERM)):
+        result, code = graph_with_outside_node(
+            tmp_path, [str(ROOT / 'scripts' / 'example_autopilot.py'), '--ros-args', '-p',
+                       f'speed_threshold_m_s:={THRESHOLD}', '-p', f'target_mode:={TARGET}'],
+            [f'control.mode={START}'], 5.0, f'autopilot{i}.log', ['example_autopilot'],
+            stop_signal=stop, bag=f'bag{i}')
+        log = (tmp_path / f'autopilot{i}.log').read_text()
+        assert f'mode -> {TARGET}' in log, log
+        assert code == 128 + stop and 'Traceback' not in log, log   # a clean stop
+        bag = tmp_path / f'bag{i}'
+        assert [c[1] for c in commands(bag, '/control/mode', String)] == [TARGET]
+        acks = [deserialize_message(d, Header) for _, _, d in iter_raw(bag, ['/control/ack'])]
+        assert len(acks) == 501 and {a.frame_id for a in acks} == {'example_autopilot'}
+        ts = result['timeseries']
+        mode, speed = ts['control.mode'], ts['hull.surge_speed_m_s']
+        first_fast = int((speed > THRESHOLD).argmax())
+        assert 0 < first_fast < 400 and mode[0] == 0.0 and mode[-1] == 1.0
+        # seen at t(n), commanded before the ack of t(n): in force from step n + 1
+        assert mode[first_fast] == 0.0 and mode[first_fast + 1] == 1.0
+        ctrl = next(n for n in result['nodes'] if n['node'] == 'mode_controller')
+        assert [list(a) for a in ctrl['accepted']] == [['mode', TARGET]]
+        runs.append(ts)
+    assert runs[0].values.tobytes() == runs[1].values.tobytes()
+
+
+# Only the documented topics, types and QoS (msg_docs/topics.md): no wavefoil_twin import.
+PLAIN = r'''
 import sys, time
 import rclpy
-from std_msgs.msg import Float64
-from wavefoil_twin.ros import qos
-from wavefoil_twin.ros.topics import RUDDER_TOPIC
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64, Header, String
+
+STEP = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=64,
+                  reliability=ReliabilityPolicy.RELIABLE,
+                  durability=DurabilityPolicy.TRANSIENT_LOCAL)
+COMMAND = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.VOLATILE)
+at_ns, angle = int(sys.argv[1]), float(sys.argv[2])
 rclpy.init()
-node = rclpy.create_node('outside_helm')
-pub = node.create_publisher(Float64, RUDDER_TOPIC, qos.COMMAND)
-deadline = time.monotonic() + 60.0
+node = rclpy.create_node('plain_pilot')
+mode = node.create_publisher(String, 'control/mode', COMMAND)
+rudder = node.create_publisher(Float64, 'control/rudder_angle', COMMAND)
+ack = node.create_publisher(Header, 'control/ack', STEP)
+executor = SingleThreadedExecutor()
+executor.add_node(node)
+deadline = time.monotonic() + 60
+while min(mode.get_subscription_count(), rudder.get_subscription_count()) < 1 and \
+        time.monotonic() < deadline:
+    executor.spin_once(timeout_sec=0.05)
+
+def on_state(msg):
+    if msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec == at_ns:
+        mode.publish(String(data='recovery'))
+        rudder.publish(Float64(data=angle))
+    ack.publish(Header(stamp=msg.header.stamp, frame_id='plain_pilot'))
+
+node.create_subscription(JointState, 'control/state', on_state, STEP)
 try:
     while rclpy.ok() and time.monotonic() < deadline:
-        pub.publish(Float64(data=float(sys.argv[1])))
-        time.sleep(0.1)
+        executor.spin_once(timeout_sec=0.1)
 except KeyboardInterrupt:
     pass
 finally:
@@ -100,17 +139,22 @@ RUDDER = ['rudder.x_m=-0.86', 'rudder.chord_m=0.09', 'rudder.span_m=0.18']
 RATE_STEP = math.radians(10.0) * 0.01
 
 
-def test_an_outside_helm_steers_the_graph(tmp_path):
-    """An rclpy process of its own publishes a rudder angle on /control/rudder_angle: the
-    controller takes it, the hull's rudder follows at its rate limit, the vessel turns, and
-    the bag holds the commands."""
+def test_a_plain_rclpy_node_switches_modes_and_steers(tmp_path):
+    """Commands sent while handling t = 0.50 s: mode and rudder command in force from step 51;
+    the hull's rudder follows from the next step at its rate limit, the vessel turns to port."""
     angle = 0.3
-    result = graph_with_outside_node(tmp_path, ['-c', HELM, str(angle)], RUDDER, 8.0,
-                                     'helm.log')
-    commands = list(iter_raw(tmp_path / 'bag', ['/control/rudder_angle']))
-    assert commands, (tmp_path / 'helm.log').read_text()
+    result, _ = graph_with_outside_node(tmp_path, ['-c', PLAIN, str(5 * 10**8), str(angle)],
+                                        RUDDER, 6.0, 'plain.log', ['plain_pilot'])
+    bag = tmp_path / 'bag'
+    assert [c[1] for c in commands(bag, '/control/rudder_angle', Float64)] == [angle]
+    assert [c[1] for c in commands(bag, '/control/mode', String)] == ['recovery']
     ts = result['timeseries']
-    assert ts['control.rudder_angle_rad'][-1] == angle
+    command, mode = ts['control.rudder_angle_rad'], ts['control.mode']
+    assert command[50] == 0.0 and np.all(command[51:] == angle)
+    assert mode[50] == 0.0 and np.all(mode[51:] == 1.0)
     rudder = ts['hull.rudder_angle_rad']
-    assert rudder[-1] == angle and np.all(np.abs(np.diff(rudder)) <= RATE_STEP + 1e-12)
-    assert ts['hull.yaw_rate_rad_s'][-1] > 1e-3          # + rudder: turning to port
+    # the hull takes the controller's step-51 output in step 52 (Jacobi)
+    assert rudder[51] == 0.0 and rudder[52] == RATE_STEP and rudder[-1] == angle
+    assert np.all(np.abs(np.diff(rudder)) <= RATE_STEP + 1e-12)
+    yaw_rate = ts['hull.yaw_rate_rad_s']
+    assert np.all(yaw_rate[300:] > 0) and yaw_rate[-1] > 5e-4   # + rudder: turning to port

@@ -3,7 +3,8 @@
 Subscriptions are raw (no deserialization): the CDR bytes go straight into the bag. Lockstep
 messages and acks (control/ack) are stamped with their header stamp, /clock with its time and
 the command topics with the newest tick. /recorder/progress tells the clock the newest step
-held completely, so the clock never runs more than qos.RECORDER_WINDOW steps ahead of the bag.
+held completely, so the clock never runs more than qos.RECORDER_WINDOW steps ahead of the bag;
+with --wait-for that step's acks count too, so a finished run's bag holds every ack.
 """
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ from wavefoil_twin.files import write_json
 from wavefoil_twin.ros import cdr, qos
 from wavefoil_twin.ros.nodes import params
 from wavefoil_twin.ros.nodes.fast_paths import raw_publisher, sim_time_setter
-from wavefoil_twin.ros.nodes.lockstep import message_class
+from wavefoil_twin.ros.nodes.lockstep import declare_wait_for, message_class
 from wavefoil_twin.ros.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.ros.nodes.runner import run_node
 from wavefoil_twin.ros.topics import (
@@ -50,6 +51,7 @@ class RecorderNode(Node):
             'rosbag2 directory to create (must not exist or be empty)'))
         self.declare_parameter('exclude', Parameter.Type.STRING_ARRAY, params.start_up(
             'relative topic names not to record'))
+        declare_wait_for(self)
         self._set_time = sim_time_setter(self)
         all_steppers = list(steppers) if steppers is not None else params.build_from_params(self)
         self.dt_ns = dt_ns_of(self.get_parameter('dt_s').value)
@@ -57,6 +59,10 @@ class RecorderNode(Node):
         specs = [s for s in build_topics(all_steppers) if s.name not in exclude]
         extras = [e for e in EXTRA_TOPICS if e.recorded and e.name not in exclude]
         self.lockstep_topics = [s.name for s in specs]
+        # with --wait-for, a step is held completely once each waited-for node's ack is in too
+        waited = params.string_array(self, 'wait_for') if ACK_TOPIC not in exclude else []
+        self._ack_keys = {name: f'{ACK_TOPIC}:{name}' for name in waited}
+        self._progress_keys = self.lockstep_topics + list(self._ack_keys.values())
         bag_topics = [(s.name, s.type_name, s.qos) for s in specs] + [
             (e.name, e.type_name, e.qos) for e in extras]
         path = self.get_parameter('bag_dir').value
@@ -69,7 +75,7 @@ class RecorderNode(Node):
             chunk_bytes=CHUNK_BYTES).open()
         self.latest: dict[str, int] = {}
         self.progress = -1
-        self._at_progress = len(self.lockstep_topics)  # topics whose latest == progress
+        self._at_progress = len(self._progress_keys)   # keys whose latest == progress
         self.last_tick_ns = 0
         self._publish_progress = raw_publisher(self.create_publisher(Clock, PROGRESS_TOPIC,
                                                                      qos.LOCKSTEP))
@@ -89,7 +95,11 @@ class RecorderNode(Node):
             return command
         if kind == 'ack':     # foreign publishers too, at the step they acknowledge
             def ack(data: bytes) -> None:
-                self.writer.write_serialized(name, cdr.stamp_ns(data), data)
+                stamp = cdr.stamp_ns(data)
+                self.writer.write_serialized(name, stamp, data)
+                key = self._ack_keys.get(cdr.frame_id(data))
+                if key is not None:
+                    self._count(key, stamp // self.dt_ns)
             return ack
         # the lockstep encoder (nodes/cdr.py) writes canonical CDR already (checked for every
         # topic in tests/test_topics_cdr.py)
@@ -111,10 +121,9 @@ class RecorderNode(Node):
         return step
 
     def _count(self, topic: str, k: int) -> None:
-        # Progress is the newest step every lockstep topic has reached. In lockstep mode that is
-        # the newest step held completely; in realtime mode a late node may skip steps, and a
-        # per-step count would then never complete. The minimum is recomputed only when the
-        # last topic holding it back moves on.
+        # Progress is the newest step every lockstep topic (and every waited-for node's ack)
+        # has reached: each arrives in step order, so that is the newest step held completely.
+        # The minimum is recomputed only when the last key holding it back moves on.
         old = self.latest.get(topic, -1)
         if k <= old:
             return
@@ -122,7 +131,7 @@ class RecorderNode(Node):
         if old > self.progress:
             return
         self._at_progress -= 1
-        if self._at_progress > 0 or len(self.latest) < len(self.lockstep_topics):
+        if self._at_progress > 0 or len(self.latest) < len(self._progress_keys):
             return
         newest = min(self.latest.values())
         self._at_progress = sum(1 for v in self.latest.values() if v == newest)
