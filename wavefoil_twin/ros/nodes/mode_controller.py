@@ -4,7 +4,8 @@
 /control/rudder_angle (std_msgs/Float64) call the stepper's command() just before the step
 they apply from (LockstepNode.take_command: the next step, or with --wait-for the step after
 the outside nodes' next ack); an invalid command is rejected with the reason logged and the
-previous command stays in force.
+previous command stays in force. When a helm runs (the controller follows it), the helm
+node takes /control/rudder_angle instead.
 """
 from std_msgs.msg import Float64, String
 
@@ -39,9 +40,10 @@ class ModeControllerNode(LockstepNode):
         self.create_subscription(Float64, PTO_DAMPING_TOPIC,
                                  lambda m: self._command('pto_damping_n_s_m', m.data),
                                  qos.COMMAND)
-        self.create_subscription(Float64, RUDDER_TOPIC,
-                                 lambda m: self._command('rudder_angle_rad', m.data),
-                                 qos.COMMAND)
+        if not self.stepper.p.follow_helm:
+            self.create_subscription(Float64, RUDDER_TOPIC,
+                                     lambda m: self._command('rudder_angle_rad', m.data),
+                                     qos.COMMAND)
 
     def _command(self, key: str, value) -> None:
         self.take_command(lambda step: self._apply(key, value, step))
