@@ -3,7 +3,8 @@
 The example autopilot (scripts/example_autopilot.py, on wavefoil_twin.autopilot) switches the
 controller from propulsion to recovery the step after the speed passes a threshold, the same
 step in two runs, whose decoded bags are equal. A plain rclpy node that knows only the
-documented topics (no project imports) switches modes and steers with the rudder.
+documented topics (no project imports) switches modes and steers with the rudder. With a helm,
+an autopilot on the base class sends it to a goal.
 """
 import math
 import os
@@ -14,6 +15,7 @@ import threading
 from pathlib import Path
 
 import numpy as np
+from geometry_msgs.msg import PointStamped
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64, Header, String
 
@@ -97,6 +99,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
+from geometry_msgs.msg import PointStamped
 from std_msgs.msg import Float64, Header, String
 
 STEP = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=64,
@@ -158,3 +161,47 @@ def test_a_plain_rclpy_node_switches_modes_and_steers(tmp_path):
     assert np.all(np.abs(np.diff(rudder)) <= RATE_STEP + 1e-12)
     yaw_rate = ts['hull.yaw_rate_rad_s']
     assert np.all(yaw_rate[300:] > 0) and yaw_rate[-1] > 5e-4   # + rudder: turning to port
+
+
+# An autopilot on wavefoil_twin.autopilot that sends the helm to a point once and reports when
+# it is within the helm's acceptance radius of it.
+GOAL_PILOT = r'''
+import math
+from wavefoil_twin.autopilot import Autopilot, run_autopilot
+GOAL = (5.0, 1.5)
+
+class GoalPilot(Autopilot):
+    def __init__(self, **kwargs):
+        super().__init__('goal_pilot', **kwargs)
+        self.sent, self.arrived = False, None
+
+    def on_state(self, state):
+        if not self.sent:
+            self.goto(*GOAL)
+            self.sent = True
+        distance = math.hypot(state.east_m - GOAL[0], state.north_m - GOAL[1])
+        if self.arrived is None and distance < 1.0:
+            self.arrived = state.t_s
+            self.get_logger().info(f'arrived at t={state.t_s:.2f} s, {distance:.2f} m off')
+
+raise SystemExit(run_autopilot(GoalPilot))
+'''
+# a rudder big enough for FLEUR to turn within the run; the helm's radii at FLEUR's scale
+HELM = ['rudder.x_m=-0.86', 'rudder.chord_m=0.15', 'rudder.span_m=0.3',
+        'helm.acceptance_radius_m=1.0', 'helm.station_radius_m=1.5']
+
+
+def test_an_outside_autopilot_sails_to_a_goal(tmp_path):
+    """goto(5, 1.5) at t = 0 (16.7 deg to port of the initial heading): the helm steers there;
+    FLEUR passes within 1 m of the goal, where on its initial heading it would pass 1.5 m off."""
+    result, _ = graph_with_outside_node(tmp_path, ['-c', GOAL_PILOT], HELM, 20.0, 'goal.log',
+                                        ['goal_pilot'])
+    log = (tmp_path / 'goal.log').read_text()
+    assert 'arrived at t=' in log, log
+    goals = [deserialize_message(d, PointStamped) for _, _, d in
+             iter_raw(tmp_path / 'bag', ['/control/goal'])]
+    assert [(g.point.x, g.point.y, g.header.frame_id) for g in goals] == [(5.0, 1.5, 'odom')]
+    ts = result['timeseries']
+    distance = np.hypot(ts['hull.east_m'] - 5.0, ts['hull.north_m'] - 1.5)
+    assert distance.min() < 1.0 and ts['hull.yaw_rad'][-1] > 0.2
+    assert ts['helm.outside_command'][-1] == 1.0

@@ -39,24 +39,24 @@ from sensor_msgs.msg import JointState, NavSatFix
 from std_msgs.msg import Float64, Header, String
 
 from wavefoil_twin.core.control import MODES, mode_name
+from wavefoil_twin.core.helm import STATION_METHODS
 from wavefoil_twin.errors import EXIT_OK, TwinConfigError
 from wavefoil_twin.ros import qos
 from wavefoil_twin.ros.graph.domain import LOCAL_DISCOVERY, check_domain_id, check_namespace
 from wavefoil_twin.ros.nodes.runner import CaughtSignals
 from wavefoil_twin.ros.topics import (
     ACK_TOPIC,
+    GOAL_FIX_TOPIC,
+    GOAL_TOPIC,
+    HEADING_TOPIC,
     MODE_TOPIC,
     PTO_DAMPING_TOPIC,
     RUDDER_TOPIC,
     SPEED_SETPOINT_TOPIC,
 )
+from wavefoil_twin.ros.topics import STATION_KEEPING_TOPIC as STATION_TOPIC
 
-# the helm's command topics and the navigation topics (DESIGN15, msg_docs/topics.md)
-HEADING_TOPIC = 'control/heading'
-GOAL_TOPIC = 'control/goal'
-GOAL_FIX_TOPIC = 'control/goal/fix'
-STATION_TOPIC = 'control/station_keeping'
-STATION_METHODS = ('circle', 'hold', 'auto')
+# the navigation topics (DESIGN15, msg_docs/topics.md)
 ODOM_TOPIC = 'odom'
 FIX_TOPIC = 'gps/fix'
 # per-step state topics behind TwinState: (topic, message type)

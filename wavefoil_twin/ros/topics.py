@@ -363,7 +363,7 @@ EXTRA_TOPICS: tuple[ExtraTopic, ...] = (
     ExtraTopic(ACK_TOPIC, HEADER, 'ACK', '', ('sim_clock', 'mode_controller'), 's',
                'lockstep acknowledgement of an outside node (--wait-for): stamp = t(n) of the '
                'step it has handled, frame_id = its node name; publish it after the step\'s '
-               'commands'),
+               'commands (a helm, when one runs, takes commands too)'),
     ExtraTopic(PROGRESS_TOPIC, CLOCK, 'LOCKSTEP', 'recorder', ('sim_clock',), 's',
                'newest step the recorder holds completely (lockstep flow control)',
                recorded=False),
@@ -371,7 +371,7 @@ EXTRA_TOPICS: tuple[ExtraTopic, ...] = (
 
 NODE_NAMES = {'wave': 'wave_source', 'hull': 'hull_dynamics', 'control': 'mode_controller'}
 # names an outside node must not take (foil_<id>, pto_<id> too)
-GRAPH_NODE_NAMES = frozenset({'sim_clock', 'recorder', *NODE_NAMES.values()})
+GRAPH_NODE_NAMES = frozenset({'sim_clock', 'recorder', 'helm', *NODE_NAMES.values()})
 
 
 def absolute(topic: str, namespace: str = '') -> str:
