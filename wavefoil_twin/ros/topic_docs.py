@@ -124,7 +124,9 @@ def _subscribers(spec: TopicSpec, watched: set[str]) -> list[str]:
 
 
 def _extra_subscribers(e, steppers: Sequence) -> list[str]:
-    subs = list(e.subscribers)
+    """The nodes of this model that subscribe (a helm only where the model has one)."""
+    present = {node_name(s.name) for s in steppers} | {'sim_clock', 'recorder'}
+    subs = [n for n in e.subscribers if n in present]
     if e.name == CLOCK_TOPIC:
         subs = [node_name(s.name) for s in steppers]
     return subs + (['recorder'] if e.recorded else [])
@@ -160,11 +162,14 @@ def render(steppers: Sequence, config: str = DOC_CONFIG) -> str:
         out.append('')
     out.append('## Other topics\n')
     for e in EXTRA_TOPICS:
+        subs = _extra_subscribers(e, steppers)
+        others = [n for n in e.subscribers if n not in subs and e.name != CLOCK_TOPIC]
         out.append(f'### {absolute(e.name)}\n')
         out.append(f'- type: `{e.type_name}`; QoS: {qos.describe(e.qos)}')
         out.append(f"- publisher: {e.publisher or '(external: autopilot, mission, user)'}; "
-                   f"subscribers: {', '.join(_extra_subscribers(e, steppers))}"
-                   f"{'' if e.recorded else ' (not recorded)'}")
+                   f"subscribers: {', '.join(subs)}"
+                   f"{'' if e.recorded else ' (not recorded)'}"
+                   + (f"; also {', '.join(others)} in a run that has one" if others else ''))
         out.append(f'- unit: {e.unit}; {e.meaning}\n')
     return '\n'.join(out).rstrip() + '\n'
 

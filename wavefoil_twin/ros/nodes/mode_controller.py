@@ -40,7 +40,7 @@ class ModeControllerNode(LockstepNode):
         self.create_subscription(Float64, PTO_DAMPING_TOPIC,
                                  lambda m: self._command('pto_damping_n_s_m', m.data),
                                  qos.COMMAND)
-        if not self.stepper.p.follow_helm:
+        if not getattr(getattr(self.stepper, 'p', None), 'follow_helm', False):
             self.create_subscription(Float64, RUDDER_TOPIC,
                                      lambda m: self._command('rudder_angle_rad', m.data),
                                      qos.COMMAND)
