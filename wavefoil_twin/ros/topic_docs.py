@@ -110,7 +110,9 @@ is one).
 - **Real time.** `--mode realtime --rate R` runs the same schedule paced to the wall clock (a
   tick goes out when it is due and the barrier above is met), so the physics is the lockstep
   run's; the summary counts the steps that went out more than a step behind the wall clock
-  (`late_steps`) and the node the clock waited for (`late_inputs`)."""
+  (`late_steps`) and the node the clock waited for last (`late_inputs`; with
+  `--single-process` the nodes run one after another, so that is the last in the executor's
+  order). A machine too slow for the rate runs below real time; nothing is held or dropped."""
 
 
 def _row(name, type_name, q, pub, subs) -> str:
