@@ -231,3 +231,51 @@ def test_two_runs_cannot_share_a_named_domain(tmp_path):
         finally:
             holder.kill()
             holder.wait(5)
+
+
+TINY_MISSION = """
+name: tiny
+vessel: fleur
+legs:
+  - name: out
+    duration_s: 0.5
+    sea: {type: regular, frequency_hz: 0.65, amplitude_m: 0.06, heading: head}
+    command: {mode: propulsion}
+  - name: back
+    duration_s: 0.5
+    sea: {type: regular, frequency_hz: 0.65, amplitude_m: 0.06, heading: head}
+    command: {mode: recovery}
+report: {plots: false, csv: false, predict: false}
+"""
+
+
+def test_mission_graph_takes_the_join_options(tmp_path):
+    """mission --graph --domain-id --namespace --wait-for: the outside node in the namespace
+    takes part in every step; the report's graph block and the bag say where it ran."""
+    (tmp_path / 'tiny.yaml').write_text(TINY_MISSION)
+    with domain_lock() as domain:          # one nobody holds now
+        pass
+    env = graph_env(domain)
+    with open(tmp_path / 'pilot.log', 'wb') as log:
+        outside = subprocess.Popen(
+            [sys.executable, '-c', OUTSIDE, 'pilot', '-1', 'recovery', '--ros-args', '-r',
+             '__ns:=/boat2'], stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
+            env=env, start_new_session=True)
+    try:
+        proc = cli('mission', str(tmp_path / 'tiny.yaml'), '--graph', '--single-process',
+                   '--domain-id', str(domain), '--namespace', 'boat2', '--wait-for', 'pilot',
+                   '--out', str(tmp_path / 'out'), '--json')
+    finally:
+        os.killpg(outside.pid, signal.SIGINT)
+        try:
+            outside.wait(10)
+        except subprocess.TimeoutExpired:
+            os.killpg(outside.pid, signal.SIGKILL)
+            outside.wait(5)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.startswith(f'graph starting on ROS domain {domain}, namespace /boat2')
+    graph = json.loads((tmp_path / 'out' / 'summary.json').read_text())['graph']
+    assert (graph['domain_id'], graph['namespace'], graph['wait_for']) == (
+        domain, '/boat2', ['pilot'])
+    acks = recorded(tmp_path / 'out' / 'bag', '/boat2/control/ack', Header)
+    assert [stamp for stamp, _ in acks] == [k * 10_000_000 for k in range(101)]
