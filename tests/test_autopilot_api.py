@@ -123,3 +123,38 @@ def test_run_autopilot_without_a_graph_gives_up_joining_in_bounded_time():
     with domain_lock() as domain, pytest.raises(TimeoutError, match='did not join the graph'):
         run_autopilot(Recorder, domain_id=domain, join_timeout_s=1.0, args=[])
     assert time.monotonic() - t0 < 15
+
+
+def test_a_step_waits_for_odometry_only_at_its_period(ctx):
+    """odom every 2nd step: step 1 goes on without it, step 2 waits for its sample."""
+    from nav_msgs.msg import Odometry
+
+    class Navigator(Autopilot):
+        odometry_period_steps = 2
+
+        def __init__(self, **kwargs):
+            super().__init__('navigator', **kwargs)
+            self.calls = []
+
+        def on_odometry(self, msg):
+            self.calls.append(('odom', msg.header.stamp.nanosec))
+
+        def on_step(self, t_s):
+            self.calls.append(('step', round(t_s * 1e9)))
+    pilot = Navigator(context=ctx)
+    try:
+        assert pilot.wanted_topics() == ['control/state', 'odom']
+        marker, odom = pilot._sample_callback('control/state'), pilot._sample_callback('odom')
+
+        def stamped(msg, k):
+            msg.header.stamp.nanosec = k * DT_NS
+            return msg
+        marker(stamped(JointState(), 0))
+        odom(stamped(Odometry(), 0))
+        marker(stamped(JointState(), 1))
+        marker(stamped(JointState(), 2))
+        assert pilot.calls == [('odom', 0), ('step', 0), ('step', DT_NS)]   # 2 waits
+        odom(stamped(Odometry(), 2))
+        assert pilot.calls[-2:] == [('odom', 2 * DT_NS), ('step', 2 * DT_NS)]
+    finally:
+        pilot.destroy_node()

@@ -110,11 +110,13 @@ class Autopilot(Node):
     """Base class of an outside autopilot; the node's name is the one to give ``--wait-for``.
 
     Override any of on_odometry, on_fix, on_state, on_step; call the command helpers from them.
-    ``navigation_period_steps``: the steps between two samples of odom and gps/fix (1 = every
-    step), so that a step waits for them only where they come.
+    ``odometry_period_steps``, ``fix_period_steps``: the steps between two samples of odom and
+    of gps/fix (the navigation node's rates; 1 = every step), so that a step waits for a
+    sample only where one comes.
     """
 
-    navigation_period_steps = 1
+    odometry_period_steps = 1
+    fix_period_steps = 1
 
     def __init__(self, node_name: str = 'autopilot', **kwargs):
         kwargs['parameter_overrides'] = [*kwargs.get('parameter_overrides', ()),
@@ -138,6 +140,7 @@ class Autopilot(Node):
         self._samples: dict[int, dict[str, object]] = {}    # stamp -> topic -> message
         self._marks: deque[int] = deque()    # steps (MARKER stamps) still to handle, in order
         self._handled = -1                   # stamp of the last step handled
+        self._last_mark: int | None = None
 
     # -- callbacks to override -------------------------------------------------------------
     def on_odometry(self, msg: Odometry) -> None:
@@ -241,18 +244,19 @@ class Autopilot(Node):
             if stamp <= self._handled:
                 return                       # a transient-local repeat of a step handled
             if topic == MARKER:
-                if self._marks and self.dt_ns is None:
-                    self.dt_ns = stamp - self._marks[-1]
+                if self._last_mark is not None and self.dt_ns is None:
+                    self.dt_ns = stamp - self._last_mark     # two steps in a row give dt
+                self._last_mark = stamp
                 self._marks.append(stamp)    # one publisher, reliable: in step order
             self._samples.setdefault(stamp, {})[topic] = msg
             self._handle_ready()
         return callback
 
     def _needed(self, stamp: int) -> list[str]:
-        period = self.navigation_period_steps
-        on_grid = period == 1 or (self.dt_ns is not None
-                                  and (stamp // self.dt_ns) % period == 0)
-        return self._every_step + (self._navigation if on_grid else [])
+        periods = {ODOM_TOPIC: self.odometry_period_steps, FIX_TOPIC: self.fix_period_steps}
+        return self._every_step + [t for t in self._navigation if periods[t] == 1 or stamp == 0
+                                   or (self.dt_ns is not None
+                                       and (stamp // self.dt_ns) % periods[t] == 0)]
 
     def _handle_ready(self) -> None:
         while self._marks and not self.finished:
