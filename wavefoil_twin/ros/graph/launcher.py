@@ -2,8 +2,10 @@
 
 run_graph() runs the same steppers as wavefoil_twin.sim.engine, one node each, on the sim clock:
 as separate OS processes (default) or all in this process on one EventsExecutor. Every run gets
-its own ROS domain (fcntl-locked), records a rosbag2 MCAP bag and returns a summary like the
-engine's plus real_time_factor, bag_path, late_inputs, layout and mode. Whatever it starts it
+its own ROS domain (fcntl-locked; a free one, or the one asked for), optionally a namespace and
+outside nodes it waits for each step (--wait-for), records a rosbag2 MCAP bag and returns a
+summary like the engine's plus real_time_factor, bag_path, late_steps, late_inputs, domain_id,
+namespace, layout and mode. Whatever it starts it
 stops, also on failure, timeout or SIGINT/SIGTERM.
 """
 from __future__ import annotations
