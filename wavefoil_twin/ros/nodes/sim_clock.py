@@ -5,9 +5,10 @@ holds step n - RECORDER_WINDOW, and every outside node named in ``wait_for`` has
 control/ack stamped t(n). lockstep: ticks as fast as the barrier allows. realtime: the same
 schedule paced to the wall clock (times ``rate``): a tick goes out when it is due AND the
 barrier is met, so the physics is the lockstep run's; a tick that goes out more than
-late_tolerance_s() (a step, at least 10 ms) behind the wall clock is counted late, with the
-node the clock waited for last (``late_steps``, ``late_by``). Either way a node that stops
-answering for step_timeout_s ends the run with a report naming it (status_file).
+late_tolerance_s() (a step; at least two periods of the pace timer) behind the wall clock is
+counted late, with the node the clock waited for last (``late_steps``, ``late_by``). Either
+way a node that stops answering for step_timeout_s ends the run with a report naming it
+(status_file).
 """
 from __future__ import annotations
 
