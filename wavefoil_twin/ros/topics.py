@@ -45,7 +45,10 @@ FLOAT = 'std_msgs/msg/Float64'
 STRING = 'std_msgs/msg/String'
 NAVSATFIX = 'sensor_msgs/msg/NavSatFix'
 
-CLOCK_TOPIC = 'clock'
+HEADER = 'std_msgs/msg/Header'
+
+CLOCK_TOPIC = '/clock'            # absolute: a namespaced graph still runs on the global clock
+ACK_TOPIC = 'control/ack'
 PROGRESS_TOPIC = 'recorder/progress'
 MODE_TOPIC = 'control/mode'
 SPEED_SETPOINT_TOPIC = 'control/speed_setpoint'
@@ -358,6 +361,10 @@ EXTRA_TOPICS: tuple[ExtraTopic, ...] = (
                'origin)'),
     ExtraTopic(STATION_KEEPING_TOPIC, STRING, 'COMMAND', '', ('helm',), '-',
                f'keep station at the goal (or here if none) by one of {STATION_METHODS}'),
+    ExtraTopic(ACK_TOPIC, HEADER, 'ACK', '', ('sim_clock', 'mode_controller'), 's',
+               'lockstep acknowledgement of an outside node (--wait-for): stamp = t(n) of the '
+               'step it has handled, frame_id = its node name; publish it after the step\'s '
+               'commands (a helm, when one runs, takes commands too)'),
     ExtraTopic(PROGRESS_TOPIC, CLOCK, 'LOCKSTEP', 'recorder', ('sim_clock',), 's',
                'newest step the recorder holds completely (lockstep flow control)',
                recorded=False),
@@ -430,6 +437,13 @@ def nav_topic(sensor: str) -> NavTopic:
 
 
 NODE_NAMES = {'wave': 'wave_source', 'hull': 'hull_dynamics', 'control': 'mode_controller'}
+# names an outside node must not take (foil_<id>, pto_<id> too)
+GRAPH_NODE_NAMES = frozenset({'sim_clock', 'recorder', 'helm', *NODE_NAMES.values()})
+
+
+def absolute(topic: str, namespace: str = '') -> str:
+    """The topic's full name in a run's namespace ('' or '/ns'): /clock stays /clock."""
+    return topic if topic.startswith('/') else f'{namespace}/{topic}'
 
 
 def node_name(stepper_name: str) -> str:

@@ -5,9 +5,10 @@ odom, hull attitude and foil joints, serialized by the rosbags typestore: every 
 frame tree, also where tf2_msgs is not installed.
 
 Subscriptions are raw (no deserialization): the CDR bytes go straight into the bag. Lockstep
-messages are stamped with their header stamp, /clock with its time and the command topics with
-the newest tick. /recorder/progress tells the clock the newest step held completely, so the
-clock never runs more than qos.RECORDER_WINDOW steps ahead of the bag.
+messages and acks (control/ack) are stamped with their header stamp, /clock with its time and
+the command topics with the newest tick. /recorder/progress tells the clock the newest step
+held completely, so the clock never runs more than qos.RECORDER_WINDOW steps ahead of the bag;
+with --wait-for that step's acks count too, so a finished run's bag holds every ack.
 """
 from __future__ import annotations
 
@@ -24,11 +25,12 @@ from wavefoil_twin.files import write_json
 from wavefoil_twin.ros import cdr, qos
 from wavefoil_twin.ros.nodes import navigation, params
 from wavefoil_twin.ros.nodes.fast_paths import raw_publisher, sim_time_setter
-from wavefoil_twin.ros.nodes.lockstep import message_class
+from wavefoil_twin.ros.nodes.lockstep import declare_wait_for, message_class
 from wavefoil_twin.ros.nodes.lockstep_core import dt_ns_of
 from wavefoil_twin.ros.nodes.runner import run_node
 from wavefoil_twin.ros.tf import TfBuilder
 from wavefoil_twin.ros.topics import (
+    ACK_TOPIC,
     CLOCK_TOPIC,
     EXTRA_TOPICS,
     NAV_TOPICS,
@@ -57,6 +59,7 @@ class RecorderNode(Node):
             'rosbag2 directory to create (must not exist or be empty)'))
         self.declare_parameter('exclude', Parameter.Type.STRING_ARRAY, params.start_up(
             'relative topic names not to record'))
+        declare_wait_for(self)
         self._set_time = sim_time_setter(self)
         all_steppers = list(steppers) if steppers is not None else params.build_from_params(self)
         self.dt_ns = dt_ns_of(self.get_parameter('dt_s').value)
@@ -68,6 +71,10 @@ class RecorderNode(Node):
         self._periods = {t: k for t, _, k in navigation.watch_periods(plan).values()
                          if t not in exclude}
         self.lockstep_topics = [s.name for s in specs] + list(self._periods)
+        # with --wait-for, a step is held completely once each waited-for node's ack is in too
+        waited = params.string_array(self, 'wait_for') if ACK_TOPIC not in exclude else []
+        self._ack_keys = {name: f'{ACK_TOPIC}:{name}' for name in waited}
+        self._progress_keys = self.lockstep_topics + list(self._ack_keys.values())
         bag_topics = [(s.name, s.type_name, s.qos) for s in specs] + [
             (t.name, t.type_name, t.qos) for t in NAV_TOPICS if t.name in self._periods] + [
             (e.name, e.type_name, e.qos) for e in extras]
@@ -84,14 +91,15 @@ class RecorderNode(Node):
         self._write_tf = self.writer.canonical_writer(TF_TOPIC) if self._tf else None
         self.latest: dict[str, int] = {}
         self.progress = -1
-        self._at_progress = len(self.lockstep_topics)  # topics whose latest == progress
+        self._at_progress = len(self._progress_keys)   # keys whose latest == progress
         self.last_tick_ns = 0
         self._publish_progress = raw_publisher(self.create_publisher(Clock, PROGRESS_TOPIC,
                                                                      qos.LOCKSTEP))
         self._encoder = cdr.clock_encoder()
         stamped = set(self.lockstep_topics) | {CLOCK_TOPIC}
         for t, ty, q in bag_topics:
-            kind = 'step' if t in self.lockstep_topics else ('clock' if t in stamped else 'cmd')
+            kind = 'step' if t in self.lockstep_topics else ('clock' if t in stamped else (
+                'ack' if t == ACK_TOPIC else 'cmd'))
             self.create_subscription(message_class(ty), t, self._callback(t, kind),
                                      qos.BY_NAME[q], raw=True)
 
@@ -109,6 +117,14 @@ class RecorderNode(Node):
             def command(data: bytes) -> None:
                 self.writer.write_serialized(name, self.last_tick_ns, data)
             return command
+        if kind == 'ack':     # foreign publishers too, at the step they acknowledge
+            def ack(data: bytes) -> None:
+                stamp = cdr.stamp_ns(data)
+                self.writer.write_serialized(name, stamp, data)
+                key = self._ack_keys.get(cdr.frame_id(data))
+                if key is not None:
+                    self._count(key, stamp // self.dt_ns)
+            return ack
         # the lockstep encoder (nodes/cdr.py) writes canonical CDR already (checked for every
         # topic in tests/test_topics_cdr.py)
         write, stamp_of, dt_ns = self.writer.canonical_writer(name), cdr.stamp_ns, self.dt_ns
@@ -151,10 +167,9 @@ class RecorderNode(Node):
         return canonical
 
     def _count(self, topic: str, k: int) -> None:
-        # Progress is the newest step every lockstep topic has reached. In lockstep mode that is
-        # the newest step held completely; in realtime mode a late node may skip steps, and a
-        # per-step count would then never complete. The minimum is recomputed only when the
-        # last topic holding it back moves on.
+        # Progress is the newest step every lockstep topic (and every waited-for node's ack)
+        # has reached: each arrives in step order, so that is the newest step held completely.
+        # The minimum is recomputed only when the last key holding it back moves on.
         old = self.latest.get(topic, -1)
         if k <= old:
             return
@@ -162,7 +177,7 @@ class RecorderNode(Node):
         if old > self.progress:
             return
         self._at_progress -= 1
-        if self._at_progress > 0 or len(self.latest) < len(self.lockstep_topics):
+        if self._at_progress > 0 or len(self.latest) < len(self._progress_keys):
             return
         newest = min(self.latest.values())
         self._at_progress = sum(1 for v in self.latest.values() if v == newest)
