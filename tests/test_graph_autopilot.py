@@ -205,3 +205,44 @@ def test_an_outside_autopilot_sails_to_a_goal(tmp_path):
     distance = np.hypot(ts['hull.east_m'] - 5.0, ts['hull.north_m'] - 1.5)
     assert distance.min() < 1.0 and ts['hull.yaw_rad'][-1] > 0.2
     assert ts['helm.outside_command'][-1] == 1.0
+
+
+NAV_PILOT = '''
+from wavefoil_twin.autopilot import Autopilot, run_autopilot
+
+class NavPilot(Autopilot):
+    def __init__(self, **kwargs):
+        super().__init__('nav_pilot', **kwargs)
+        self.odom, self.fixes = [], 0
+
+    def on_odometry(self, msg):
+        self.odom.append((msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec,
+                          msg.pose.pose.position.x))
+
+    def on_fix(self, msg):
+        self.fixes += 1
+
+    def on_step(self, t_s):
+        if t_s >= 0.995:
+            self.get_logger().info(f'periods {self.odometry_period_steps} '
+                                   f'{self.fix_period_steps} odom {len(self.odom)} '
+                                   f'fixes {self.fixes} last {self.odom[-1]!r}')
+            self.finish()
+
+raise SystemExit(run_autopilot(NavPilot))
+'''
+
+
+def test_an_autopilot_learns_the_navigation_rates_and_gets_every_sample(tmp_path):
+    """odom at 10 Hz and gps/fix at 1 Hz (the defaults at dt 0.01 s): the autopilot asks the
+    navigation node for the periods (10 and 100 steps) while joining, so in lockstep each of
+    its steps waits exactly for the samples that come: 11 odometry samples and 2 fixes in 1 s,
+    the last one the hull's own east position at t = 1 s."""
+    result, code = graph_with_outside_node(tmp_path, ['-c', NAV_PILOT], [], 1.0, 'nav.log',
+                                           ['nav_pilot'])
+    log = (tmp_path / 'nav.log').read_text()
+    line = next(x for x in log.splitlines() if 'periods' in x)
+    assert 'periods 10 100 odom 11 fixes 2' in line, log
+    east = result['timeseries']['hull.east_m'][-1]
+    assert f'last (1000000000, {float(east)!r})' in line, (line, east)
+    assert code == 0

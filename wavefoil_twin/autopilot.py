@@ -34,6 +34,7 @@ from nav_msgs.msg import Odometry
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState, NavSatFix
 from std_msgs.msg import Float64, Header, String
@@ -50,15 +51,15 @@ from wavefoil_twin.ros.topics import (
     GOAL_TOPIC,
     HEADING_TOPIC,
     MODE_TOPIC,
+    NAVIGATION_NODE,
+    ODOM_TOPIC,
     PTO_DAMPING_TOPIC,
     RUDDER_TOPIC,
     SPEED_SETPOINT_TOPIC,
 )
+from wavefoil_twin.ros.topics import GPS_TOPIC as FIX_TOPIC
 from wavefoil_twin.ros.topics import STATION_KEEPING_TOPIC as STATION_TOPIC
 
-# the navigation topics (DESIGN15, msg_docs/topics.md)
-ODOM_TOPIC = 'odom'
-FIX_TOPIC = 'gps/fix'
 # per-step state topics behind TwinState: (topic, message type)
 STATE_TOPICS = (('control/state', JointState), ('hull/twist', TwistStamped),
                 ('hull/attitude', Vector3Stamped), ('hull/pose', PoseStamped),
@@ -111,12 +112,13 @@ class Autopilot(Node):
 
     Override any of on_odometry, on_fix, on_state, on_step; call the command helpers from them.
     ``odometry_period_steps``, ``fix_period_steps``: the steps between two samples of odom and
-    of gps/fix (the navigation node's rates; 1 = every step), so that a step waits for a
-    sample only where one comes.
+    of gps/fix, so that a step waits for a sample only where one comes; None (the default):
+    asked of the navigation node (its read-only parameters ``odom_period_steps``,
+    ``gps_period_steps``) while joining.
     """
 
-    odometry_period_steps = 1
-    fix_period_steps = 1
+    odometry_period_steps: int | None = None
+    fix_period_steps: int | None = None
 
     def __init__(self, node_name: str = 'autopilot', **kwargs):
         kwargs['parameter_overrides'] = [*kwargs.get('parameter_overrides', ()),
@@ -141,6 +143,8 @@ class Autopilot(Node):
         self._marks: deque[int] = deque()    # steps (MARKER stamps) still to handle, in order
         self._handled = -1                   # stamp of the last step handled
         self._last_mark: int | None = None
+        self._period_request = None          # the navigation node's periods, asked once
+        self._period_client = None
 
     # -- callbacks to override -------------------------------------------------------------
     def on_odometry(self, msg: Odometry) -> None:
@@ -217,9 +221,38 @@ class Autopilot(Node):
         """The topics this autopilot reads (relative names)."""
         return self._every_step + self._navigation
 
+    def _learn_periods(self) -> str | None:
+        """Ask the navigation node for the sample periods this autopilot needs (once); None
+        when they are known, else what it still waits for."""
+        wanted = {ODOM_TOPIC: ('odometry_period_steps', 'odom_period_steps'),
+                  FIX_TOPIC: ('fix_period_steps', 'gps_period_steps')}
+        missing = [wanted[t] for t in self._navigation if getattr(self, wanted[t][0]) is None]
+        if not missing:
+            return None
+        if self._period_request is None:
+            client = AsyncParameterClient(self, NAVIGATION_NODE)
+            if not client.services_are_ready():
+                return f'the {NAVIGATION_NODE} node\'s parameter service'
+            self._period_request = client.get_parameters([p for _, p in missing])
+            self._period_client = client
+            return f'the {NAVIGATION_NODE} node\'s sample periods'
+        if not self._period_request.done():
+            return f'the {NAVIGATION_NODE} node\'s sample periods'
+        values = self._period_request.result().values
+        for (attr, name), value in zip(missing, values):
+            if value.integer_value < 1:
+                raise TwinConfigError(f'{NAVIGATION_NODE} parameter {name} is '
+                                      f'{value.integer_value!r}: not a period in steps')
+            setattr(self, attr, value.integer_value)
+        return None
+
     def ready_to_join(self) -> str | None:
-        """None once every topic it reads has a publisher and every command publisher has
-        matched the subscribers discovered for it; else what it still waits for."""
+        """None once every topic it reads has a publisher, every command publisher has
+        matched the subscribers discovered for it and the navigation sample periods it needs are
+        known; else what it still waits for."""
+        waiting = self._learn_periods()
+        if waiting is not None:
+            return waiting
         for topic in self.wanted_topics():
             if self.count_publishers(self.resolve_topic_name(topic)) == 0:
                 return f'a publisher of {self.resolve_topic_name(topic)}'

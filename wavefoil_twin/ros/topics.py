@@ -361,7 +361,7 @@ EXTRA_TOPICS: tuple[ExtraTopic, ...] = (
                'origin)'),
     ExtraTopic(STATION_KEEPING_TOPIC, STRING, 'COMMAND', '', ('helm',), '-',
                f'keep station at the goal (or here if none) by one of {STATION_METHODS}'),
-    ExtraTopic(ACK_TOPIC, HEADER, 'ACK', '', ('sim_clock', 'mode_controller'), 's',
+    ExtraTopic(ACK_TOPIC, HEADER, 'ACK', '', ('sim_clock', 'mode_controller', 'helm'), 's',
                'lockstep acknowledgement of an outside node (--wait-for): stamp = t(n) of the '
                'step it has handled, frame_id = its node name; publish it after the step\'s '
                'commands (a helm, when one runs, takes commands too)'),

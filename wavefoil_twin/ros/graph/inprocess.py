@@ -36,6 +36,7 @@ def _make_nodes(steppers: Sequence, context, common: dict, node_params: dict | N
                                parameter_overrides=_params({**common, **(own or {})})))
     if navigation.common_plan(steppers, common) is not None:
         nodes.append(navigation.NavigationNode(context=context, steppers=steppers,
+                                               namespace=namespace,
                                                parameter_overrides=_params(common)))
     return nodes
 

@@ -5,8 +5,8 @@ an override of the helm's steering), control/goal (geometry_msgs/PointStamped in
 point's x east, y north [m]), control/goal/fix (sensor_msgs/NavSatFix: the same goal as WGS-84
 latitude/longitude) and control/station_keeping (std_msgs/String: 'circle', 'hold' or 'auto')
 call the stepper's command(); an invalid command is rejected with the reason logged and the
-previous one stays in force. Commands take effect from the next macro step; the stepper's
-watchdog (control.command_timeout_s) returns to the plan when they stop coming.
+previous one stays in force. Commands take effect as mode_controller's do (the next macro
+step; with --wait-for the step after the acknowledgement); the stepper's watchdog (control.command_timeout_s) returns to the plan when they stop coming.
 """
 from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import NavSatFix
@@ -58,19 +58,15 @@ class HelmNode(LockstepNode):
 
     def _command(self, key: str, value) -> None:
         """Check a command now (a rejection is logged at once); apply it from the step the
-        lockstep rule gives (LockstepNode.take_command where the node has it, else the next)."""
+        lockstep rule gives (LockstepNode.take_command: the next step, or with --wait-for the
+        step after the outside nodes' acknowledgement)."""
         try:
             commands = self.stepper.checked_command(**{key: value})
         except (TwinConfigError, TypeError, ValueError) as exc:
             self._reject(key, value, str(exc))
             return
         self.accepted.append((key, value))
-        take = getattr(self, 'take_command', None)
-        if take is None:
-            self.stepper.command(**commands)
-            step = self.core.n + 1
-        else:
-            step = take(lambda _: self.stepper.command(**commands))
+        step = self.take_command(lambda _: self.stepper.command(**commands))
         t_s = (step - 1) * self.core.dt_s
         self.get_logger().info(f'{key}={value!r} from step {step} (t={t_s:.3f} s)')
 

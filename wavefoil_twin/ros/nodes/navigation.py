@@ -116,6 +116,10 @@ class NavigationNode(Node):
                                    'the model has no hull): nothing to publish')
             self.finished.set_result(True)
             return
+        for sensor, period in plan.periods.items():
+            # read by outside nodes (wavefoil_twin.autopilot) to know which steps carry a sample
+            self.declare_parameter(f'{sensor}_period_steps', int(period), params.start_up(
+                f'macro steps between two {sensor} samples (navigation.{sensor}_rate_hz at dt)'))
         self._set_time = sim_time_setter(self)
         model = nav.SensorModel(plan.params)
         self._out = [(k, t.name, NavigationCodec(t, model), raw_publisher(self.create_publisher(
