@@ -6,7 +6,8 @@ point's x east, y north [m]), control/goal/fix (sensor_msgs/NavSatFix: the same 
 latitude/longitude) and control/station_keeping (std_msgs/String: 'circle', 'hold' or 'auto')
 call the stepper's command(); an invalid command is rejected with the reason logged and the
 previous one stays in force. Commands take effect as mode_controller's do (the next macro
-step; with --wait-for the step after the acknowledgement); the stepper's watchdog (control.command_timeout_s) returns to the plan when they stop coming.
+step; with --wait-for the step after the acknowledgement); the stepper's watchdog
+(control.command_timeout_s) returns to the plan when they stop coming.
 """
 from geometry_msgs.msg import PointStamped
 from sensor_msgs.msg import NavSatFix
