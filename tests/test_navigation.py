@@ -212,7 +212,7 @@ def test_defaults_at_the_shipped_steps():
     p = nav.navigation_params(load_config('config/fleur.yaml'))
     assert nav.periods(p, 0.01) == {'odom': 10, 'imu': 2, 'gps': 100}
     assert nav.periods(p, 0.05) == {'odom': 2, 'imu': 1, 'gps': 20}
-    assert nav.MAX_FASTEST_PERIOD == qos.REALTIME_SLACK
+    assert nav.MAX_FASTEST_PERIOD <= qos.LOCKSTEP_DEPTH // 2
 
 
 @pytest.mark.parametrize('override,match', [

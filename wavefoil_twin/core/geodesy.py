@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Mapping
 
 import pymap3d
 
@@ -35,6 +36,16 @@ class GeoOrigin:
         if not (is_number(self.altitude_m, finite=True) and abs(self.altitude_m) <= 1e4):
             raise TwinConfigError(f'origin altitude_m must be in [-10000, 10000] m, got '
                                   f'{self.altitude_m!r}')
+
+
+ORIGIN_KEYS = {'latitude_deg': 'origin_latitude_deg', 'longitude_deg': 'origin_longitude_deg',
+               'altitude_m': 'origin_altitude_m'}
+
+
+def origin_of(navigation: Mapping) -> GeoOrigin:
+    """The origin a config's ``navigation`` section gives (``origin_latitude_deg``,
+    ``origin_longitude_deg``, ``origin_altitude_m``; GeoOrigin's defaults for those left out)."""
+    return GeoOrigin(**{k: navigation[v] for k, v in ORIGIN_KEYS.items() if v in navigation})
 
 
 def check_latitude(key: str, value) -> float:

@@ -35,15 +35,16 @@ from typing import Mapping
 import numpy as np
 
 from wavefoil_twin.core.environment import GRAVITY_M_S2
-from wavefoil_twin.core.geodesy import GeoOrigin, geodetic_from_enu
+from wavefoil_twin.core.geodesy import ORIGIN_KEYS, GeoOrigin, geodetic_from_enu, origin_of
 from wavefoil_twin.core.signals import HULL
 from wavefoil_twin.errors import TwinConfigError
 
 SENSORS = ('odom', 'imu', 'gps')
 # the nominal rates [Hz] a rate left unset approaches from below (see period_steps)
 NOMINAL_RATE_HZ = {'odom': 10.0, 'imu': 50.0, 'gps': 1.0}
-# the graph's lockstep buffers hold this many steps (ros/qos.py REALTIME_SLACK): the navigation
-# node publishes something at least this often so that the clock never runs further ahead
+# the clock may run this many steps ahead of a navigation node that samples every k-th step
+# (it counts a sample as k steps done): at most half the lockstep topics' depth (ros/qos.py
+# LOCKSTEP_DEPTH), so no hull sample the node still needs falls out of its queue
 MAX_FASTEST_PERIOD = 32
 # the hull signals the sensors read
 INPUT_SIGNALS = (HULL.east_m, HULL.north_m, HULL.heave_m, HULL.pitch_rad, HULL.yaw_rad,
@@ -301,8 +302,9 @@ def navigation_params(cfg: Mapping) -> NavigationParams | None:
     nav = dict(cfg.get('navigation') or {})
     if not nav.pop('enabled', True):
         return None
-    origin = GeoOrigin(**{k: nav.pop(f'origin_{k}') for k in
-                          ('latitude_deg', 'longitude_deg', 'altitude_m') if f'origin_{k}' in nav})
+    origin = origin_of(nav)
+    for key in ORIGIN_KEYS.values():
+        nav.pop(key, None)
     noise = NoiseParams(**(nav.pop('noise', None) or {}))
     g = (cfg.get('environment') or {}).get('g_m_s2', GRAVITY_M_S2)
     return NavigationParams(origin=origin, noise=noise, g_m_s2=float(g), **nav)

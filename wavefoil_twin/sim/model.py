@@ -29,7 +29,7 @@ from wavefoil_twin.core.frames import (
     wrap_deg,
     yaw_from_compass_deg,
 )
-from wavefoil_twin.core.geodesy import GeoOrigin
+from wavefoil_twin.core.geodesy import GeoOrigin, origin_of
 from wavefoil_twin.core.helm import HelmParams, HelmStepper, PlanLeg, wrap_angle
 from wavefoil_twin.core.hull import FoilLever, HullParams, HullStepper
 from wavefoil_twin.core.hull_geometry import HullStations, coefficient_stations, wigley_stations
@@ -467,12 +467,8 @@ def helm_params(cfg: Mapping, maneuvering: Maneuvering | None = None) -> HelmPar
 
 
 def geo_origin(cfg: Mapping) -> GeoOrigin:
-    """odom's WGS-84 origin: ``navigation.origin_latitude_deg``, ``origin_longitude_deg``,
-    ``origin_altitude_m`` (core.geodesy's defaults for those not given)."""
-    nav = section(cfg, 'navigation')
-    keys = {'latitude_deg': 'origin_latitude_deg', 'longitude_deg': 'origin_longitude_deg',
-            'altitude_m': 'origin_altitude_m'}
-    return GeoOrigin(**{k: nav[v] for k, v in keys.items() if v in nav})
+    """odom's WGS-84 origin, from the config's ``navigation`` section (core.geodesy.origin_of)."""
+    return origin_of(section(cfg, 'navigation'))
 
 
 def build_helm(cfg: Mapping, plan: Sequence[PlanLeg] = (), dt_s: float | None = None, *,
