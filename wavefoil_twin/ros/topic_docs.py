@@ -28,6 +28,7 @@ from wavefoil_twin.ros.topics import (
 DOC_PATH = Path(__file__).resolve().parents[2] / 'msg_docs' / 'topics.md'
 DOC_CONFIG = 'config/fleur.yaml'
 DOC_DT_S = 0.01
+HELM_DOC_CONFIG = 'config/autonaut5m.yaml'     # has a rudder
 
 _HEAD = """# Topic contract
 
@@ -212,6 +213,8 @@ def render(steppers: Sequence, config: str = DOC_CONFIG) -> str:
     if plan is not None:
         out.extend(line.replace('{config}', f'`{config}` at dt {DOC_DT_S:g} s')
                    for line in _navigation(plan))
+    if not any(s.name == 'helm' for s in steppers):
+        out.extend(_helm_topics(steppers))
     out.append('## Other topics\n')
     for e in EXTRA_TOPICS:
         subs = _extra_subscribers(e, steppers)
@@ -224,6 +227,30 @@ def render(steppers: Sequence, config: str = DOC_CONFIG) -> str:
                    + (f"; also {', '.join(others)} in a run that has one" if others else ''))
         out.append(f'- unit: {e.unit}; {e.meaning}\n')
     return '\n'.join(out).rstrip() + '\n'
+
+
+def _helm_topics(steppers: Sequence) -> list[str]:
+    """The helm's topic, for a model without one (FLEUR has no rudder): as a run with a helm
+    (``helm:`` in the config, or a navigating mission leg) publishes it."""
+    from wavefoil_twin.sim.config import load_config
+    from wavefoil_twin.sim.model import build_helm
+    helm = build_helm(load_config(HELM_DOC_CONFIG, ['helm.lookahead_m=25']))
+    out = ['## The helm\'s topic (a run with a helm)\n',
+           f'Shown for `{HELM_DOC_CONFIG}` with a `helm:` section; the controller then subscribes '
+           'to it (its rudder command is the helm\'s), and so do the wave source, the hull and '
+           'the controller of a mission whose legs the helm ends (`leg_index`).\n']
+    for s in build_topics([*steppers, helm]):
+        if s.publisher != 'helm':
+            continue
+        out.append(f'### /{s.name}\n')
+        out.append(f'{s.description}\n')
+        out.append(f'- type: `{s.type_name}` ({s.kind}); QoS: {qos.describe(s.qos)}; rate: one '
+                   f'per macro step; publisher: helm (stepper `helm`)')
+        out.append('\n| field | signal | unit | meaning, sign |\n|---|---|---|---|')
+        for f in s.fields:
+            out.append(f'| `{f.slot}` | `{f.signal}` | {f.unit} | {f.meaning} |')
+        out.append('')
+    return out
 
 
 def doc_steppers() -> list:
