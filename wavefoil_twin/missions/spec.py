@@ -20,6 +20,9 @@ A mission file (YAML, SI units; the shipped ones are in ``config/missions/``)::
         current: {speed_m_s: 0.2, direction_to_deg: 45}   # optional, as the config's current
     report: {plots: true, csv: true, predict: false}
 
+A leg may navigate instead of running for ``duration_s``: ``goto`` a point, follow a
+``route`` of waypoints or ``station_keep`` at a point, each ending on arrival or at its
+``time_limit_s`` (``wavefoil_twin.missions.legs``); a timed leg may hold a ``heading_deg``.
 A leg without ``sea``, ``command`` or ``current`` keeps the previous leg's (the first leg: the
 vessel config's). A sea's direction is given as in a vessel config (``heading``,
 ``relative_heading_deg`` relative to the vessel's initial heading, or ``direction_from_deg``),
@@ -38,9 +41,17 @@ from typing import Any, Mapping, Sequence
 import yaml
 
 from wavefoil_twin.core.control import MODES
+from wavefoil_twin.core.geodesy import GeoOrigin
 from wavefoil_twin.core.waves import HEADINGS, SeaState
 from wavefoil_twin.errors import TwinConfigError, is_number, shown
 from wavefoil_twin.files import load_yaml_mapping
+from wavefoil_twin.missions.legs import (
+    Navigation,
+    leg_kind,
+    leg_time_s,
+    origin_of,
+    parse_navigation,
+)
 from wavefoil_twin.sim.config import (
     BOUNDS,
     SCHEMA,
@@ -56,7 +67,8 @@ MISSION_KEYS = {'name': str, 'description': str, 'vessel': str, 'overrides': obj
                 'dt_s': float, 'record_interval_s': float, 'sea_transition_s': float,
                 'settle_s': float, 'sea_states': dict, 'legs': list, 'report': dict}
 LEG_KEYS = {'name': str, 'duration_s': float, 'sea': object, 'command': dict, 'settle_s': float,
-            'current': dict}
+            'current': dict, 'goto': object, 'route': object, 'station_keep': object,
+            'time_limit_s': float, 'waypoint_radius_m': float, 'heading_deg': float}
 COMMAND_KEYS = {'mode': str, 'speed_setpoint_m_s': float, 'pto_damping_n_s_m': float,
                 'station_keeping': bool}
 REPORT_KEYS = {'plots': bool, 'csv': bool, 'predict': bool, 'predict_frequencies': int,
@@ -118,6 +130,12 @@ class Leg:
     sea_changes: bool
     settle_s: float | None = None
     current_spec: dict = field(default_factory=dict)   # the current in force ({}: none)
+    navigation: Navigation = field(default_factory=Navigation)   # what the helm does
+    # duration_s of a goto / route / station_keep leg is its time limit (it may end sooner)
+
+    @property
+    def kind(self) -> str:
+        return self.navigation.kind
 
 
 @dataclass(frozen=True)
@@ -140,7 +158,18 @@ class Mission:
 
     @property
     def duration_s(self) -> float:
+        """The planned (longest) sim time: every leg to its duration or time limit."""
         return sum(leg.duration_s for leg in self.legs)
+
+    @property
+    def origin(self) -> GeoOrigin:
+        """The geodetic origin of the local frame (the vessel's ``navigation`` section)."""
+        return origin_of(self.vessel_cfg)
+
+    @property
+    def steers(self) -> bool:
+        """Whether a leg needs the helm (goto, route, station_keep or a heading)."""
+        return any(leg.navigation.steers for leg in self.legs)
 
     def extended(self, legs: Sequence[Mapping]) -> 'Mission':
         """This mission with more legs (mappings as in a file's ``legs``), validated the same
@@ -387,6 +416,22 @@ def _parse_current(source: str, where: str, spec: Any) -> dict:
     return spec
 
 
+def _leg_timing(source: str, where: str, raw: Mapping, dt: float,
+                origin: GeoOrigin) -> tuple[float, Navigation, float | None]:
+    """(length on the schedule [s], what the helm does, settle_s or None) of one leg."""
+    kind = leg_kind(source, where, raw)
+    duration = leg_time_s(source, where, raw, kind)
+    if duration < dt:
+        key = 'duration_s' if kind == 'timed' else 'time_limit_s'
+        raise _err(source, f'{where}.{key}', f' must be at least dt_s = {dt!r}, '
+                   f'got {shown(duration)}')
+    navigation = parse_navigation(source, where, raw, kind, duration, origin)
+    settle = raw.get('settle_s')
+    if settle is not None:
+        settle = _non_negative_s(source, f'{where}.settle_s', settle)
+    return duration, navigation, settle
+
+
 def _parse_legs(source: str, raw_legs: Any, named: Mapping, vessel_cfg: Mapping,
                 dt: float) -> list[Leg]:
     """The legs, each keeping the previous leg's sea and command where it gives none."""
@@ -401,19 +446,15 @@ def _parse_legs(source: str, raw_legs: Any, named: Mapping, vessel_cfg: Mapping,
     command = _control_command(vessel_cfg)
     current = dict(vessel_cfg.get('current') or {})
     hull = dict(vessel_cfg.get('hull') or {})
+    try:
+        origin = origin_of(vessel_cfg)
+    except TwinConfigError as exc:
+        raise TwinConfigError(f'{source}: vessel navigation: {exc}') from None
     legs = []
     for i, raw in enumerate(raw_legs):
         where = f'legs[{i}]'
         raw = _check_mapping(source, where, raw, LEG_KEYS)
-        if 'duration_s' not in raw:
-            raise _err(source, f'{where}.duration_s', ': missing (leg duration in s, > 0)')
-        duration = _positive(source, f'{where}.duration_s', raw['duration_s'])
-        if duration < dt:
-            raise _err(source, f'{where}.duration_s', f' must be at least dt_s = {dt!r}, '
-                       f'got {shown(duration)}')
-        settle = raw.get('settle_s')
-        if settle is not None:
-            settle = _non_negative_s(source, f'{where}.settle_s', settle)
+        duration, navigation, settle = _leg_timing(source, where, raw, dt, origin)
         changes = False
         if 'sea' in raw:
             new_spec, new_sea = _leg_sea(source, where, raw['sea'], named, hull)
@@ -425,7 +466,7 @@ def _parse_legs(source: str, raw_legs: Any, named: Mapping, vessel_cfg: Mapping,
             current = _parse_current(source, f'{where}.current', raw['current'])
         legs.append(Leg(index=i, name=raw.get('name', f'leg {i + 1}'), duration_s=duration,
                         command=command, sea=sea, sea_spec=dict(sea_spec), sea_changes=changes,
-                        settle_s=settle, current_spec=dict(current)))
+                        settle_s=settle, current_spec=dict(current), navigation=navigation))
     return legs
 
 
