@@ -9,33 +9,48 @@ of the model, not a message, so the lockstep graph stays deterministic and repro
 from __future__ import annotations
 
 import signal
+import threading
 import time
 from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
 
+from wavefoil_twin.core.signals import HELM
 from wavefoil_twin.errors import Interrupted, InterruptFlag
 from wavefoil_twin.missions.report import leg_metrics
-from wavefoil_twin.missions.runner import LegRecord, MissionResult
-from wavefoil_twin.missions.schedule import Schedule, SeaSwitch
+from wavefoil_twin.missions.runner import LegRecord, MissionResult, mission_vessel
+from wavefoil_twin.missions.schedule import (
+    LegFollower,
+    Schedule,
+    SeaSwitch,
+    leg_windows,
+    settle_s,
+)
 from wavefoil_twin.missions.spec import Mission, load_mission
+from wavefoil_twin.missions.track import acceptance_radius_m
 from wavefoil_twin.sim import validity
 from wavefoil_twin.sim.engine import TimeSeries
 from wavefoil_twin.sim.metrics import foil_ids
-from wavefoil_twin.sim.model import build_vessel
 
 MODEL = 'wavefoil_twin.missions.graph_backend:mission_steppers'
+# set by a mission's control stepper once the helm has ended the last leg: a graph whose nodes
+# run in this process (layout 'single') then stops there instead of at the longest schedule
+MISSION_ENDED = threading.Event()
 
 
 class ScheduledStepper:
-    """A stepper that applies the mission's legs to itself at each leg's first step."""
+    """A stepper that applies the mission's legs to itself at each leg's first step (the
+    schedule's, or when the helm's HELM.leg_index changes: ``schedule.LegFollower``)."""
 
     def __init__(self, inner, mission: Mission):
         self._inner = inner
-        self._schedule = Schedule(mission)
+        self._follower = LegFollower(mission)
         self._sea = SeaSwitch(mission)
         self._is_control = inner.name == 'control'
+        self._n_legs = len(mission.legs)
+        if self._follower.follows_helm and HELM.leg_index not in inner.input_signals:
+            self.input_signals = tuple(inner.input_signals) + (HELM.leg_index,)
 
     def __getattr__(self, name):
         return getattr(self._inner, name)
@@ -44,13 +59,16 @@ class ScheduledStepper:
         return self._inner.initial_outputs()
 
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
-        leg = self._schedule.starting_at(int(round(t_s / dt_s)) + 1)
+        leg = self._follower.switch_at(int(round(t_s / dt_s)) + 1, inputs)
         if leg is not None:
             if self._is_control:
                 self._inner.command(**leg.command.kwargs())
             else:
                 self._sea.apply(leg, t_s, self._inner.set_sea_state,
                                 getattr(self._inner, 'set_current', None))
+        elif self._is_control and self._follower.follows_helm and \
+                inputs[HELM.leg_index] >= self._n_legs:
+            MISSION_ENDED.set()
         return self._inner.step(t_s, dt_s, inputs)
 
 
@@ -62,7 +80,7 @@ def model_config(mission_file: str, overrides: Sequence[str] = ()) -> dict:
 def mission_steppers(mission_file: str, overrides: Sequence[str] = ()) -> list:
     """The graph's model factory: the mission's vessel with the leg schedule built in."""
     mission = load_mission(mission_file, list(overrides))
-    steppers = build_vessel(mission.start_config()).steppers
+    steppers = mission_vessel(mission).steppers
     return [ScheduledStepper(s, mission)
             if s.name == 'control' or hasattr(s, 'set_sea_state') else s for s in steppers]
 
@@ -73,22 +91,20 @@ def result_from_timeseries(mission: Mission, ts: TimeSeries, *, wall_s: float,
     """Leg records and metrics from a whole-mission time series (the graph's bag), on the
     schedule the engine runs."""
     names, rows, t = ts.names, ts.values, ts.t_s
-    hull = validity.hull_stepper(build_vessel(mission.start_config()).steppers)
+    steppers = mission_vessel(mission).steppers
+    hull = validity.hull_stepper(steppers)
+    acceptance = acceptance_radius_m(steppers)
+    follow = mission.steers and HELM.leg_index in ts
     records = []
-    for slot in Schedule(mission).slots:
-        t0, t1 = slot.t_start_s, slot.t_end_s
-        if t.size == 0 or t[-1] < t0 + 0.5 * mission.dt_s:
-            break
+    for leg, t0, t1, done in leg_windows(mission, t, ts[HELM.leg_index] if follow else None):
         sel = (t > t0 + 1e-9) & (t <= t1 + 1e-9)
         i0 = int(np.searchsorted(t, t0 - 1e-9))
-        done = bool(t[-1] >= t1 - 1e-9)
-        rec = LegRecord(leg=slot.leg, t_start_s=t0, t_end_s=min(t1, float(t[-1])),
-                        complete=done, start_signals=dict(zip(names, rows[i0])),
+        rec = LegRecord(leg=leg, t_start_s=t0, t_end_s=t1, complete=done,
+                        start_signals=dict(zip(names, rows[i0])),
                         end_signals=dict(zip(names, rows[sel][-1] if sel.any() else rows[i0])))
-        rec.metrics = leg_metrics(rec, names, t[sel], rows[sel], slot.settle_s, hull)
+        rec.metrics = leg_metrics(rec, names, t[sel], rows[sel], settle_s(mission, leg), hull,
+                                  dt_s=mission.dt_s, acceptance_radius_m=acceptance)
         records.append(rec)
-        if not done:
-            break
     complete = bool(error is None and len(records) == len(mission.legs) and records[-1].complete)
     series = TimeSeries(list(names), t, rows, complete=complete, error=error)
     vessel_foils = tuple(foil_ids(series))

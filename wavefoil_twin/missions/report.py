@@ -8,7 +8,9 @@ a leg's ``mean_speed_settled_m_s`` and ``mean_power_settled_w`` are `simulate`'s
 sea change included): ``mean_speed_m_s`` = distance / duration, ``energy_j`` the electrical
 energy delivered to the load (exact, from the generator's energy ledger at the leg's ends),
 ``mean_power_w`` = energy / duration, and ``mode_time_s`` the seconds spent in each controller
-mode (the recorded ``control.mode``).
+mode (the recorded ``control.mode``). ``navigation``: how the leg ended and what it sailed over
+ground (``wavefoil_twin.missions.track``); the track itself goes to ``track.geojson`` and
+``track.png``.
 """
 from __future__ import annotations
 
@@ -21,6 +23,11 @@ import numpy as np
 from wavefoil_twin.core.control import MODES
 from wavefoil_twin.core.signals import CONTROL, HULL, WAVE, pto_signals
 from wavefoil_twin.files import write_json
+from wavefoil_twin.missions.track import (
+    DEFAULT_ACCEPTANCE_RADIUS_M,
+    navigation_metrics,
+    track_files,
+)
 from wavefoil_twin.sim import metrics, validity
 from wavefoil_twin.sim.engine import TimeSeries
 
@@ -36,8 +43,17 @@ DEFINITIONS = {
     'mean_power_w': 'energy_j / leg duration',
     'mean_power_settled_w': 'energy over the settled window / its length (simulate: '
                             'pto.*.mean_power_w)',
+    'navigation.end_reason': 'arrived (last waypoint reached / station kept its duration), '
+                             'time limit, duration (a timed leg) or stopped',
+    'navigation.arrival_time_s': 'leg start to arrival (station_keep: to first inside the '
+                                 'radius)',
+    'navigation.distance_sailed_m': 'track length over ground (hull.east_m, north_m)',
+    'navigation.cross_track_rms_m': 'RMS of the helm cross-track error over the leg',
+    'navigation.station': 'from first inside the radius to the leg end: mean / max distance '
+                          'from the point, time kept, energy recovered (energy_kept_j)',
 }
-RESULT_FILES = ('summary.json', 'timeseries.csv')      # an earlier run's, never replaced silently
+# an earlier run's, never replaced silently
+RESULT_FILES = ('summary.json', 'timeseries.csv', 'track.geojson')
 
 
 def _leg_series(record: 'LegRecord', names: Sequence[str], times: np.ndarray,
@@ -73,9 +89,12 @@ def _leg_pto(record: 'LegRecord', ts: TimeSeries, sel: np.ndarray, foils: Sequen
 
 
 def leg_metrics(record: 'LegRecord', names: Sequence[str], times: np.ndarray,
-                rows: np.ndarray, settle_s: float, hull=None) -> dict:
+                rows: np.ndarray, settle_s: float, hull=None, *, dt_s: float | None = None,
+                acceptance_radius_m: float = DEFAULT_ACCEPTANCE_RADIUS_M) -> dict:
     """Metrics of one leg (see the module docstring for the definitions); with the run's
-    ``hull`` stepper, the model's validity checks in the leg's sea (``sim.validity``)."""
+    ``hull`` stepper, the model's validity checks in the leg's sea (``sim.validity``); with
+    the step ``dt_s``, the leg's navigation (``missions.track``: end reason, arrival, track,
+    waypoints, station keeping), ``acceptance_radius_m`` the helm's waypoint radius."""
     leg = record.leg
     ts = _leg_series(record, names, times, rows)
     duration = record.t_end_s - record.t_start_s
@@ -116,6 +135,9 @@ def leg_metrics(record: 'LegRecord', names: Sequence[str], times: np.ndarray,
     out['mean_power_w'] = float(energy / duration) if duration > 0 else 0.0
     out['mean_power_settled_w'] = energy_settled / window if window > 0 else 0.0
     out['mode_time_s'] = mode_time(ts.t_s, ts[CONTROL.mode])
+    if dt_s is not None:
+        out['navigation'] = navigation_metrics(leg, ts, complete=record.complete, dt_s=dt_s,
+                                               acceptance_radius_m=acceptance_radius_m)
     if hull is not None and t.size:
         settled_view = {'mean_speed_m_s': out['mean_speed_settled_m_s'], 'foils': out['foils']}
         out['validity'] = validity.assess_settled(ts, sel, settled_view, hull, leg.sea_spec)
@@ -201,6 +223,7 @@ def write_report(result: 'MissionResult', out_dir: str | Path, *, plots: bool = 
     summary_now()
     if csv:
         files['timeseries_csv'] = str(write_csv(result.timeseries, out / 'timeseries.csv'))
+    files.update(track_files(result, out, plots))
     if plots and result.timeseries.t_s.size > 1:
         from wavefoil_twin.missions.plots import plot_mission
         for name, path in plot_mission(result, out).items():

@@ -22,6 +22,7 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
+from wavefoil_twin.core.signals import HELM
 from wavefoil_twin.core.stepper import Stepper
 from wavefoil_twin.core.waves import SeaState
 from wavefoil_twin.errors import (
@@ -36,6 +37,7 @@ from wavefoil_twin.errors import (
 from wavefoil_twin.missions.report import leg_metrics, mission_summary
 from wavefoil_twin.missions.schedule import Schedule, SeaSwitch, leg_steps, settle_s
 from wavefoil_twin.missions.spec import Command, Leg, Mission, load_mission
+from wavefoil_twin.missions.track import acceptance_radius_m
 from wavefoil_twin.progress import ProgressLine
 from wavefoil_twin.sim import validity
 from wavefoil_twin.sim.engine import JacobiLoop, TimeSeries
@@ -97,6 +99,12 @@ SendCommand = Callable[[Command, float], None]
 SetSeaState = Callable[[SeaState, float, float], None]
 
 
+def mission_vessel(mission: Mission, *, strip=None):
+    """The mission's vessel (``sim.model.build_vessel`` of its start config), with a helm
+    that sails the mission's legs when a leg navigates."""
+    return build_vessel(mission.start_config(), strip=strip)
+
+
 class _LegRows:
     """The samples a leg records: every ``every``-th step, preallocated."""
 
@@ -137,7 +145,7 @@ class MissionRunner:
                  set_sea_state: SetSeaState | None = None,
                  extra_steppers: Sequence[Stepper] = (), strip=None):
         self.mission = mission
-        self.vessel = build_vessel(mission.start_config(), strip=strip)
+        self.vessel = mission_vessel(mission, strip=strip)
         self._check_seas(mission.legs)
         self.steppers: list[Stepper] = list(self.vessel.steppers) + list(extra_steppers)
         self.send_command = send_command or self._engine_command
@@ -156,6 +164,7 @@ class MissionRunner:
         self._schedule = Schedule(mission)
         self._sea = SeaSwitch(mission)
         self._wall = 0.0
+        self._acceptance_m = acceptance_radius_m(self.steppers)
 
     @property
     def n(self) -> int:
@@ -201,6 +210,10 @@ class MissionRunner:
         if len(legs) == 0:
             return []
         mission = self.mission.extended(legs)
+        if mission.steers:
+            raise TwinConfigError('extend: the helm sails the plan it was built with; chain '
+                                  'timed legs without a heading only, or write the legs into '
+                                  'the mission file')
         new = list(mission.legs[len(self.mission.legs):])
         self._check_seas(new)
         self.mission = mission
@@ -259,20 +272,31 @@ class MissionRunner:
         t0, start_signals = self.t_s, dict(loop.signals)
         label = f'leg {leg.index + 1}/{len(self.mission.legs)} {leg.name}'
         dt, progress = self.dt_s, self.progress
+        follow = self.mission.steers        # the helm ends the leg (schedule.LegFollower)
+        if follow and int(loop.signals[HELM.leg_index]) != leg.index:
+            raise RuntimeError(f'leg {leg.index + 1} ({leg.name!r}) run out of order: the helm '
+                               f'is on leg {int(loop.signals[HELM.leg_index]) + 1}')
+        ended = [False]
 
         def after_step(n: int, signals: dict) -> None:
             take(n, signals, dt)
+            if follow and signals[HELM.leg_index] != leg.index:
+                ended[0] = True
             if progress is not None and n % PROGRESS_EVERY == 0:
                 progress(n * dt, label)
 
         error = interrupt = None
         try:
             self.apply_leg(leg, t0)
-            error = loop.advance(n_steps, after_step=after_step, stop=flag.is_set)
+            error = loop.advance(n_steps, after_step=after_step,
+                                 stop=lambda: flag.is_set() or ended[0])
         except KeyboardInterrupt as exc:      # from a stepper, or outside the main thread
             interrupt = exc
         interrupt = interrupt or flag.exception()
-        done = error is None and loop.n == first + n_steps - 1
+        done = error is None and (ended[0] if follow else loop.n == first + n_steps - 1)
+        if follow and error is None and interrupt is None and not ended[0]:
+            error = (f'internal error (a bug): the helm did not end leg {leg.index + 1} at '
+                     f'its time limit ({n_steps} steps)')
         if error is not None:
             self.error = f'{leg.name!r} (leg {leg.index + 1}): {error}'
         elif interrupt is not None:
@@ -284,7 +308,8 @@ class MissionRunner:
                            start_signals=start_signals, end_signals=dict(loop.signals))
         record.metrics = leg_metrics(record, self._names, times, rows,
                                      settle_s(self.mission, leg),
-                                     validity.hull_stepper(self.vessel.steppers))
+                                     validity.hull_stepper(self.vessel.steppers), dt_s=dt,
+                                     acceptance_radius_m=self._acceptance_m)
         self.records.append(record)
         if progress is not None:
             progress(self.t_s, label)

@@ -7,13 +7,23 @@ sea-aware steppers (wave source, hull) cross-fade to it over ``sea_transition_s`
 first sea is in force at once). A leg's averages ("settled") start ``settle_s`` into it: the
 leg's own ``settle_s``, else the mission's, else 20 s x sqrt(hull.scale) (the Froude-scaled
 20 s a tank-scale vessel needs), and never more than half the leg.
+
+A mission with a helm (a goto, route or station_keep leg, or a heading) runs the same legs, but
+the helm decides when each ends (on arrival, or at its time limit ``n_steps``): its output
+HELM.leg_index after step n is the leg in force from step n + 1, and every stepper that follows
+the mission switches when it changes (``LegFollower``). The slots are then the longest
+schedule; the legs as run are read back from the recorded HELM.leg_index (``leg_windows``).
+Timed legs end on the same steps either way.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Mapping
 
+import numpy as np
+
+from wavefoil_twin.core.signals import HELM
 from wavefoil_twin.core.waves import SeaState
 from wavefoil_twin.missions.spec import Leg, Mission
 from wavefoil_twin.sim.model import current_m_s
@@ -74,6 +84,59 @@ class Schedule:
     @property
     def n_steps(self) -> int:
         return sum(s.n_steps for s in self.slots)
+
+
+class LegFollower:
+    """The leg to switch to before each step, for a stepper that follows the mission: by the
+    schedule's steps, or (``mission.steers``) when the helm's HELM.leg_index changes."""
+
+    def __init__(self, mission: Mission):
+        self.schedule = Schedule(mission)
+        self.legs = mission.legs
+        self.follows_helm = mission.steers
+        self.current = -1
+
+    def switch_at(self, n: int, inputs: Mapping[str, float]) -> Leg | None:
+        """The leg that starts at step ``n`` (``inputs``: the signals of step n - 1), if any;
+        None also once the helm has ended the last leg."""
+        if not self.follows_helm:
+            return self.schedule.starting_at(n)
+        i = int(inputs[HELM.leg_index])
+        if i == self.current or not 0 <= i < len(self.legs):
+            return None
+        self.current = i
+        return self.legs[i]
+
+
+def leg_windows(mission: Mission, t_s: np.ndarray,
+                leg_index: np.ndarray | None) -> list[tuple[Leg, float, float, bool]]:
+    """(leg, start [s], end [s], ended) of each leg a recorded run reached, from a series of
+    every step (``leg_index``: its HELM.leg_index column, None for a mission without a helm);
+    a leg the run stopped in ends at the last sample, not ``ended``."""
+    out = []
+    if t_s.size == 0:
+        return out
+    if leg_index is None:
+        for slot in Schedule(mission).slots:
+            if t_s[-1] < slot.t_start_s + 0.5 * mission.dt_s:
+                break
+            done = bool(t_s[-1] >= slot.t_end_s - 1e-9)
+            out.append((slot.leg, slot.t_start_s, min(slot.t_end_s, float(t_s[-1])), done))
+            if not done:
+                break
+        return out
+    idx = np.rint(leg_index).astype(int)
+    for leg in mission.legs:
+        starts = np.flatnonzero(idx >= leg.index)
+        if leg.index > 0 and (starts.size == 0 or starts[0] == t_s.size - 1):
+            break                           # the run ended before this leg's first step
+        t0 = 0.0 if leg.index == 0 else float(t_s[starts[0]])
+        ends = np.flatnonzero(idx > leg.index)
+        done = bool(ends.size)
+        out.append((leg, t0, float(t_s[ends[0]]) if done else float(t_s[-1]), done))
+        if not done:
+            break
+    return out
 
 
 SetSeaState = Callable[[SeaState, float, float], None]
