@@ -10,12 +10,15 @@ from wavefoil_twin.missions.legs import origin_of, parse_point, waves_from_yaw_r
 from wavefoil_twin.missions.spec import mission_from_dict
 
 SEA = {'type': 'regular', 'frequency_hz': 0.65, 'amplitude_m': 0.06, 'heading': 'head'}
+# FLEUR has no rudder: the one config/missions/default.yaml assumes
+RUDDER = ['rudder.x_m=-0.8626', 'rudder.chord_m=0.0908', 'rudder.span_m=0.1816',
+          'rudder.max_angle_deg=35', 'rudder.max_rate_deg_s=14.84']
 
 
 def survey(**extra) -> dict:
     """A route out, a station at a point given in lat/lon, a goto home."""
     lat, lon, _ = geodetic_from_enu(GeoOrigin(), 12.0, 9.0)
-    data = {'name': 'survey', 'vessel': 'fleur', 'legs': [
+    data = {'name': 'survey', 'vessel': 'fleur', 'overrides': list(RUDDER), 'legs': [
         {'name': 'out', 'route': [{'east_m': 6.0, 'north_m': 2.0}, {'east_m': 12.0,
                                                                      'north_m': 6.0}],
          'time_limit_s': 60.0, 'waypoint_radius_m': 0.8, 'sea': SEA,
@@ -128,6 +131,10 @@ def _edit(fn):
      r'legs\[3\].heading_deg must be a compass heading in \[0, 360\) deg, got 360.0'),
     (lambda d: d['legs'][2].update(heading_deg=10.0),
      r'legs\[2\].heading_deg: only for timed legs'),
+    (lambda d: d.pop('overrides'), r"legs\[0\].route: the vessel 'FLEUR' has no rudder to steer "
+     r'with; add one in overrides'),
+    (lambda d: d.update(legs=d['legs'][3:], overrides=RUDDER + ['hull.horizontal_plane=held']),
+     r"legs\[0\].heading_deg: steering needs hull.horizontal_plane free, got 'held'"),
 ])
 def test_bad_navigating_legs_name_the_key_value_and_range(edit, match):
     with pytest.raises(TwinConfigError, match=match) as info:

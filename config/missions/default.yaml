@@ -1,36 +1,58 @@
-# Default mission on FLEUR (tank scale, thesis Table 4.1): out against the waves, hold station
-# while recovering energy, home with the waves behind. 240 s of sea time; about a minute of
-# wall time including the spectral predictions. SI units; every key is described in
-# wavefoil_twin/missions/spec.py.
+# Default mission on FLEUR (tank scale, thesis Table 4.1): a small survey. Out along a route
+# at about 30 deg to the waves, keep station at a point while the PTO recovers energy (hold:
+# face the waves and let the damping balance the drift of a tidal stream, thesis 5.6.6), then
+# home with the wind gone round to the west. Every leg ends on arrival (the report says so, or
+# that its time limit ended it). Through the node graph (`bash scripts/run_main.sh`) this takes
+# about a minute and a half of wall time. SI units; every key is described in
+# wavefoil_twin/missions/spec.py and wavefoil_twin/missions/legs.py.
 name: default
-description: transit in head seas, station keeping with energy recovery, transit home
+description: survey on FLEUR - a route out at an angle to the waves, station keeping with
+  energy recovery at a point, home
 vessel: fleur                      # config/fleur.yaml (a path relative to this file also works)
-overrides: []                      # `--set` items for the vessel, e.g. foil.spring_constant_nm_per_rad=20
+overrides:                         # `--set` items for the vessel
+  # FLEUR has no rudder (thesis Fig. 4.2 shows one, its size is not given). ASSUMED, as in
+  # config/autonaut5m.yaml (whose rudder lengths are at FLEUR's scale): a spade rudder of
+  # 0.091 m x 0.182 m, its quarter chord 0.86 m aft of the LCG, 35 deg and 14.8 deg/s.
+  rudder.x_m: -0.8626
+  rudder.chord_m: 0.0908
+  rudder.span_m: 0.1816
+  rudder.max_angle_deg: 35.0
+  rudder.max_rate_deg_s: 14.84
+  # the helm at tank scale (its defaults are for a 5 m vessel): lookahead ~2 hull lengths
+  helm.lookahead_m: 4.0
+  helm.acceptance_radius_m: 1.0
+  helm.course_filter_s: 10.0       # current estimate: ~20 s at 5 m, Froude scaled
+  helm.hold_kp_m_s_per_m: 0.06     # hold: 0.06 m/s more speed per m downwave of the point
 sea_transition_s: 8.0              # crossfade between two legs' sea states [s]
 settle_s: 20.0                     # leg averages ("settled") start this long into a leg [s]
 record_interval_s: 0.05            # sampling of timeseries.csv and the plots [s] (dt: 0.01 s)
 
 legs:
-  - name: transit out
-    duration_s: 90
+  - name: survey out
+    route:                         # metres east / north of the start (or lat_deg / lon_deg)
+      - {east_m: 7.0, north_m: 2.5}
+      - {east_m: 14.0, north_m: 8.0}
+    waypoint_radius_m: 2.0
+    time_limit_s: 75
     sea: {type: jonswap, significant_height_m: 0.12, peak_period_s: 1.54, gamma: 3.3,
-          n_components: 200, seed: 1, heading: head}
+          n_components: 200, seed: 1, heading: head}     # from the east: FLEUR starts east
     command: {mode: propulsion}
   - name: station keeping
-    duration_s: 60
-    # the wind drops: a long regular swell at the thesis' energy-recovery peak (0.8 Hz, 5.1)
-    sea: {type: regular, frequency_hz: 0.8, amplitude_m: 0.06, heading: head}
-    command: {station_keeping: true}   # hybrid mode, speed setpoint 0: the PTO recovers energy
-  - name: transit home
-    duration_s: 90
-    settle_s: 40                   # following seas: the vessel takes ~40 s to speed up
+    station_keep: {east_m: 14.0, north_m: 8.0, radius_m: 3.0, method: hold, duration_s: 35}
+    time_limit_s: 55
+    command: {station_keeping: true}   # hybrid, speed 0: the helm's hold sets the speed
+    current: {speed_m_s: 0.22, direction_to_deg: 270}   # a tidal stream sets downwave
+  - name: home
+    goto: {east_m: 0.0, north_m: 0.0}
+    waypoint_radius_m: 1.5
+    time_limit_s: 140
+    settle_s: 30
     sea: {type: jonswap, significant_height_m: 0.10, peak_period_s: 1.3, gamma: 3.3,
-          n_components: 200, seed: 2, heading: following}
+          n_components: 200, seed: 2, heading: following}   # the wind went round to the west
+    current: {speed_m_s: 0.0}
     command: {mode: propulsion}
 
 report:
   plots: true
   csv: true
-  predict: true                    # spectral estimate (thesis eq. 6.3-6.8) for the JONSWAP legs
-  predict_frequencies: 6
-  predict_periods: 20
+  predict: false                   # the legs turn: the straight-course prediction does not apply

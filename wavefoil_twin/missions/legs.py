@@ -35,10 +35,9 @@ from wavefoil_twin.core.geodesy import (
     check_longitude,
     enu_from_geodetic,
 )
+from wavefoil_twin.core.helm import STATION_METHODS
 from wavefoil_twin.errors import TwinConfigError, is_number, shown
 
-STATION_METHODS = ('circle', 'hold', 'auto')
-LEG_KINDS = ('timed', 'goto', 'route', 'station_keep')
 NAVIGATING = ('goto', 'route', 'station_keep')
 MAX_POINT_DISTANCE_M = 100_000.0     # from the origin: the flat local frame's reach
 MAX_RADIUS_M = 10_000.0
@@ -51,7 +50,7 @@ STATION_KEYS = POINT_KEYS + ('radius_m', 'method', 'duration_s')
 class Navigation:
     """What a leg asks of the helm (ENU metres from the start point, radians)."""
 
-    kind: str = 'timed'                              # LEG_KINDS
+    kind: str = 'timed'                              # core.helm.LEG_KINDS
     waypoints_m: tuple[tuple[float, float], ...] = ()
     acceptance_radius_m: float | None = None         # None: the helm's default
     station_radius_m: float | None = None

@@ -43,8 +43,8 @@ DEFINITIONS = {
     'mean_power_w': 'energy_j / leg duration',
     'mean_power_settled_w': 'energy over the settled window / its length (simulate: '
                             'pto.*.mean_power_w)',
-    'navigation.end_reason': 'arrived (last waypoint reached / station kept its duration), '
-                             'time limit, duration (a timed leg) or stopped',
+    'navigation.end_reason': 'arrived (the last waypoint reached), kept (station kept its '
+                             'duration), time limit, duration (a timed leg) or stopped',
     'navigation.arrival_time_s': 'leg start to arrival (station_keep: to first inside the '
                                  'radius)',
     'navigation.distance_sailed_m': 'track length over ground (hull.east_m, north_m)',

@@ -35,7 +35,13 @@ from wavefoil_twin.errors import (
     exit_status_of_interrupt,
 )
 from wavefoil_twin.missions.report import leg_metrics, mission_summary
-from wavefoil_twin.missions.schedule import Schedule, SeaSwitch, leg_steps, settle_s
+from wavefoil_twin.missions.schedule import (
+    Schedule,
+    SeaSwitch,
+    helm_plan,
+    leg_steps,
+    settle_s,
+)
 from wavefoil_twin.missions.spec import Command, Leg, Mission, load_mission
 from wavefoil_twin.missions.track import acceptance_radius_m
 from wavefoil_twin.progress import ProgressLine
@@ -102,7 +108,8 @@ SetSeaState = Callable[[SeaState, float, float], None]
 def mission_vessel(mission: Mission, *, strip=None):
     """The mission's vessel (``sim.model.build_vessel`` of its start config), with a helm
     that sails the mission's legs when a leg navigates."""
-    return build_vessel(mission.start_config(), strip=strip)
+    plan = helm_plan(mission) if mission.steers else None
+    return build_vessel(mission.start_config(), strip=strip, plan=plan)
 
 
 class _LegRows:

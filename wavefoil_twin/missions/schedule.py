@@ -23,8 +23,10 @@ from typing import Callable, Mapping
 
 import numpy as np
 
+from wavefoil_twin.core.helm import PlanLeg
 from wavefoil_twin.core.signals import HELM
 from wavefoil_twin.core.waves import SeaState
+from wavefoil_twin.missions.legs import waves_from_yaw_rad
 from wavefoil_twin.missions.spec import Leg, Mission
 from wavefoil_twin.sim.model import current_m_s
 
@@ -84,6 +86,21 @@ class Schedule:
     @property
     def n_steps(self) -> int:
         return sum(s.n_steps for s in self.slots)
+
+
+def helm_plan(mission: Mission) -> list[PlanLeg]:
+    """The mission's legs as the helm's plan (core/helm.py): points, radii, the step limits
+    of the schedule and the direction each leg's waves come from."""
+    plan = []
+    for leg in mission.legs:
+        nav = leg.navigation
+        plan.append(PlanLeg(
+            kind=nav.kind, waypoints_m=nav.waypoints_m, max_steps=leg_steps(leg, mission.dt_s),
+            station_steps=int(round(nav.station_duration_s / mission.dt_s)),
+            acceptance_radius_m=nav.acceptance_radius_m, station_radius_m=nav.station_radius_m,
+            station_method=nav.station_method, heading_rad=nav.heading_rad,
+            waves_from_yaw_rad=waves_from_yaw_rad(leg.sea)))
+    return plan
 
 
 class LegFollower:

@@ -470,6 +470,23 @@ def _parse_legs(source: str, raw_legs: Any, named: Mapping, vessel_cfg: Mapping,
     return legs
 
 
+def _check_steering(source: str, legs: Sequence[Leg], vessel_cfg: Mapping) -> None:
+    """A leg that steers needs a rudder and the free horizontal plane (the helm's)."""
+    steering = next((leg for leg in legs if leg.navigation.steers), None)
+    if steering is None:
+        return
+    key = f'legs[{steering.index}].' + ('heading_deg' if steering.kind == 'timed'
+                                        else steering.kind)
+    if vessel_cfg.get('rudder') is None:
+        raise _err(source, key, f': the vessel {shown(vessel_cfg.get("name", ""))} has no '
+                   'rudder to steer with; add one in overrides (rudder.x_m, chord_m, span_m, '
+                   '..., as config/missions/default.yaml does)')
+    plane = dict(vessel_cfg.get('hull') or {}).get('horizontal_plane', 'free')
+    if plane != 'free':
+        raise _err(source, key, f': steering needs hull.horizontal_plane free, got '
+                   f'{shown(plane)}')
+
+
 def _record_interval(source: str, data: Mapping, dt: float, total_s: float) -> float:
     record = data.get('record_interval_s', dt if total_s <= LONG_MISSION_S else max(dt, 0.1))
     record = _positive(source, 'record_interval_s', record)
@@ -499,6 +516,7 @@ def mission_from_dict(data: Any, *, source: str = '<mission>', base_dir: Path | 
     named = _named_seas(source, data, dict(vessel_cfg.get('hull') or {}))
     report = _check_report(source, data.get('report') or {})
     legs = _parse_legs(source, data.get('legs'), named, vessel_cfg, dt)
+    _check_steering(source, legs, vessel_cfg)
     record = _record_interval(source, data, dt, sum(leg.duration_s for leg in legs))
     return Mission(name=data.get('name', Path(source).stem), source=source,
                    vessel_path=str(vessel_path), overrides=tuple(items), vessel_cfg=vessel_cfg,

@@ -3,9 +3,10 @@
 Per leg (``summary.json``'s ``legs[i].navigation``), from the recorded time series over ground
 (HULL.east_m / north_m, the local ENU frame from the start point):
 
-- ``end_reason``: ``arrived`` (goto / route: the last waypoint reached; station_keep: station
-  kept for its duration), ``time limit`` (a navigating leg that ran to its time limit),
-  ``duration`` (a timed leg) or ``stopped`` (the run ended inside the leg).
+- ``end_reason``: ``arrived`` (goto / route: the last waypoint reached), ``kept``
+  (station_keep: station kept for its duration), ``time limit`` (a navigating leg that ran to
+  its time limit), ``duration`` (a timed leg) or ``stopped`` (the run ended inside the leg);
+  the words of the helm's ``leg_log``.
 - ``arrival_time_s``: from the leg start to its arrival (station_keep: to first entering the
   radius); None when it never arrived.
 - ``distance_sailed_m``: the length of the track over ground.
@@ -28,6 +29,7 @@ import numpy as np
 
 from wavefoil_twin.core.frames import yaw_from_compass_deg
 from wavefoil_twin.core.geodesy import GeoOrigin, geodetic_from_enu
+from wavefoil_twin.core.helm import ARRIVED, DURATION, KEPT, TIME_LIMIT
 from wavefoil_twin.core.signals import HELM, HULL, pto_signals
 from wavefoil_twin.files import atomic_path, write_json
 from wavefoil_twin.missions.legs import waves_from_yaw_rad
@@ -38,7 +40,7 @@ if TYPE_CHECKING:
     from wavefoil_twin.missions.runner import MissionResult
     from wavefoil_twin.missions.spec import Leg
 
-END_REASONS = ('arrived', 'time limit', 'duration', 'stopped')
+END_REASONS = (ARRIVED, KEPT, TIME_LIMIT, DURATION, 'stopped')
 MAX_TRACK_POINTS = 5000            # GeoJSON / plot vertices (decimated evenly)
 COORDINATE_DECIMALS = 8            # degrees: ~1 mm
 DEFAULT_ACCEPTANCE_RADIUS_M = 1.0  # when neither the leg nor the helm says (a run without one)
@@ -78,8 +80,10 @@ def end_reason(leg: 'Leg', complete: bool, ran_steps: int, planned_steps: int) -
     if not complete:
         return 'stopped'
     if leg.kind == 'timed':
-        return 'duration'
-    return 'arrived' if ran_steps < planned_steps else 'time limit'
+        return DURATION
+    if ran_steps >= planned_steps:
+        return TIME_LIMIT
+    return KEPT if leg.kind == 'station_keep' else ARRIVED
 
 
 def _waypoints(leg: 'Leg', ts: TimeSeries, t0: float, radius: float) -> list[dict]:
@@ -129,7 +133,7 @@ def navigation_metrics(leg: 'Leg', ts: TimeSeries, *, complete: bool, dt_s: floa
         radius = leg.navigation.acceptance_radius_m or acceptance_radius_m
         out['waypoint_radius_m'] = radius
         out['waypoints'] = _waypoints(leg, ts, t0, radius)
-        if reason == 'arrived':
+        if reason == ARRIVED:
             out['arrival_time_s'] = t1 - t0
         if HELM.cross_track_m in ts:
             xt = ts[HELM.cross_track_m][1:]
