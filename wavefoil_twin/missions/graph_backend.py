@@ -5,11 +5,14 @@ factory), and the stepper carries the mission's schedule (``wavefoil_twin.missio
 the engine runner's): at a leg's first step the control stepper takes the leg's command and the
 sea-aware steppers (wave source, hull) cross-fade to the leg's sea state. The schedule is part
 of the model, not a message, so the lockstep graph stays deterministic and reproduces the engine.
+In a mission with a helm the legs switch when the helm's HELM.leg_index (a topic like any other
+signal) changes, on the same step as in the engine; the legs as run are read back from the
+recorded leg index. The graph runs every leg to its time limit (the clock's duration is fixed
+when it starts); the steps after the helm ended the last leg are not part of the result.
 """
 from __future__ import annotations
 
 import signal
-import threading
 import time
 from pathlib import Path
 from typing import Mapping, Sequence
@@ -34,9 +37,6 @@ from wavefoil_twin.sim.engine import TimeSeries
 from wavefoil_twin.sim.metrics import foil_ids
 
 MODEL = 'wavefoil_twin.missions.graph_backend:mission_steppers'
-# set by a mission's control stepper once the helm has ended the last leg: a graph whose nodes
-# run in this process (layout 'single') then stops there instead of at the longest schedule
-MISSION_ENDED = threading.Event()
 
 
 class ScheduledStepper:
@@ -48,7 +48,6 @@ class ScheduledStepper:
         self._follower = LegFollower(mission)
         self._sea = SeaSwitch(mission)
         self._is_control = inner.name == 'control'
-        self._n_legs = len(mission.legs)
         if self._follower.follows_helm and HELM.leg_index not in inner.input_signals:
             self.input_signals = tuple(inner.input_signals) + (HELM.leg_index,)
 
@@ -66,9 +65,6 @@ class ScheduledStepper:
             else:
                 self._sea.apply(leg, t_s, self._inner.set_sea_state,
                                 getattr(self._inner, 'set_current', None))
-        elif self._is_control and self._follower.follows_helm and \
-                inputs[HELM.leg_index] >= self._n_legs:
-            MISSION_ENDED.set()
         return self._inner.step(t_s, dt_s, inputs)
 
 
@@ -106,6 +102,9 @@ def result_from_timeseries(mission: Mission, ts: TimeSeries, *, wall_s: float,
                                   dt_s=mission.dt_s, acceptance_radius_m=acceptance)
         records.append(rec)
     complete = bool(error is None and len(records) == len(mission.legs) and records[-1].complete)
+    if records and records[-1].complete and len(records) == len(mission.legs):
+        keep = t <= records[-1].t_end_s + 1e-9      # the steps after the mission's end
+        t, rows = t[keep], rows[keep]
     series = TimeSeries(list(names), t, rows, complete=complete, error=error)
     vessel_foils = tuple(foil_ids(series))
     return MissionResult(mission=mission, timeseries=series, legs=records, complete=complete,
