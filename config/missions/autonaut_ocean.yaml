@@ -1,60 +1,66 @@
-# An hour-long ocean mission (65 min of sea time) on the 5 m AutoNaut-size vessel
-# (config/autonaut5m.yaml, FLEUR Froude scaled). Long-crested JONSWAP seas that build, hold and
-# ease; the vessel transits out into the waves, holds station, recharges, and runs home with
-# the sea behind it under a speed hold. Every sea-state change is crossfaded over
-# sea_transition_s without restarting the run. Full-scale SI units. Expect several minutes of
-# wall time (a progress bar shows sim time, real-time factor and ETA on a terminal), plus the
-# spectral predictions (`--no-predict` skips them). The vessel is the Froude-scaled FLEUR
-# (490 kg), not an AutoNaut's published particulars: for those (250 kg) sail
-# `vessel: ../autonaut.yaml`; the report's first line and summary.json name the vessel sailed.
+# A multi-hour ocean survey on the 5 m AutoNaut-size vessel (config/autonaut5m.yaml, FLEUR
+# Froude scaled) off Selsey Bill (the local frame's origin: 50.70 N, 0.80 W, GeoOrigin's
+# default; `--set navigation.origin_latitude_deg=...` moves it). Out along a route into a
+# south-westerly sea that builds, to a buoy (lat/lon) where the vessel keeps station for 40 min
+# in a 0.6 m/s tidal stream (method auto: hold, thesis 5.6.6, while the stream sets against the
+# waves, circling otherwise), a survey box round the buoy as the sea eases, and home. Each leg
+# ends on arrival or at its time limit (the report says which); planned at most 5.25 h of sea
+# time, about 3.5 h sailed. Full-scale SI units. Expect a quarter of an hour of wall time on
+# the engine (a progress bar shows sim time and ETA on a terminal). The vessel is the
+# Froude-scaled FLEUR (490 kg), not an AutoNaut's published particulars (`vessel:
+# ../autonaut.yaml`, 250 kg); the report's first line and summary.json name the vessel sailed.
 name: autonaut_ocean
-description: 5 m AutoNaut-size vessel, 65 min in building and easing JONSWAP seas
+description: 5 m AutoNaut-size vessel, a survey with 40 min of station keeping at a buoy in
+  building and easing south-westerly seas
 vessel: ../autonaut5m.yaml         # "AutoNaut 5 m (FLEUR x 2.2026)"; ../autonaut.yaml: published
 dt_s: 0.015                        # FLEUR's 0.01 s x sqrt(lambda)
 record_interval_s: 0.2             # timeseries.csv sampling (15-25 samples per wave period)
 sea_transition_s: 30.0             # crossfade between sea states [s]
 settle_s: 120.0                    # leg averages start this long into a leg [s]
 
-sea_states:
-  chop_head:      {type: jonswap, significant_height_m: 0.5, peak_period_s: 3.5, gamma: 3.3,
-                   n_components: 150, seed: 11, heading: head}
-  fresh_head:     {type: jonswap, significant_height_m: 1.0, peak_period_s: 5.0, gamma: 3.3,
-                   n_components: 150, seed: 12, heading: head}
-  # Shorter following seas are physical too (Hs 0.8 m, Tp 4.5 s: 0.92 m/s, no surf-riding:
-  # the 518 N wave surge force cannot hold the hull at the 7.0 m/s wave speed against its
-  # 549 N resistance there; the summary's validity.surf_riding says so for every leg).
-  easing_follow:  {type: jonswap, significant_height_m: 0.8, peak_period_s: 6.5, gamma: 2.0,
-                   n_components: 150, seed: 13, heading: following}
-  swell_follow:   {type: pierson_moskowitz, significant_height_m: 0.5, peak_period_s: 5.5,
-                   n_components: 150, seed: 14, heading: following}
+sea_states:                        # every sea from the south-west (compass 225 deg)
+  chop:       {type: jonswap, significant_height_m: 0.5, peak_period_s: 3.5, gamma: 3.3,
+               n_components: 150, seed: 11, direction_from_deg: 225}
+  fresh:      {type: jonswap, significant_height_m: 1.0, peak_period_s: 5.0, gamma: 3.3,
+               n_components: 150, seed: 12, direction_from_deg: 225}
+  easing:     {type: jonswap, significant_height_m: 0.8, peak_period_s: 6.5, gamma: 2.0,
+               n_components: 150, seed: 13, direction_from_deg: 225}
+  swell:      {type: pierson_moskowitz, significant_height_m: 0.5, peak_period_s: 5.5,
+               n_components: 150, seed: 14, direction_from_deg: 225}
 
 legs:
   - name: departure
-    duration_s: 600
-    sea: chop_head
+    route:                         # 1.7 km east-south-east, the sea on the starboard bow
+      - {lat_deg: 50.697303, lon_deg: -0.791508}
+      - {lat_deg: 50.691908, lon_deg: -0.780187}
+    time_limit_s: 3600
+    sea: chop
     command: {mode: propulsion}
-  - name: transit out
-    duration_s: 900
-    sea: fresh_head                # the sea builds
+  - name: to the buoy
+    goto: {lat_deg: 50.682018, lon_deg: -0.774532}      # the buoy, 1.2 km south-south-east
+    time_limit_s: 2700
+    sea: fresh                     # the sea builds
+  - name: station at the buoy
+    station_keep: {lat_deg: 50.682018, lon_deg: -0.774532, radius_m: 50.0, method: auto,
+                   duration_s: 2400}
+    time_limit_s: 3600
+    command: {station_keeping: true}     # hybrid: the helm's hold sets the speed
+    current: {speed_m_s: 0.6, direction_to_deg: 45}      # the flood sets north-east, downwave
+  - name: survey box
+    route:                         # east, north and west round the buoy
+      - {lat_deg: 50.682017, lon_deg: -0.767457}
+      - {lat_deg: 50.685612, lon_deg: -0.767455}
+      - {lat_deg: 50.685616, lon_deg: -0.781605}
+    time_limit_s: 3600
+    sea: easing
+    current: {speed_m_s: 0.0}      # slack water
     command: {mode: propulsion}
-  - name: survey station
-    duration_s: 600
-    command: {station_keeping: true}     # hybrid, speed setpoint 0 (same sea)
-  - name: recharge
-    duration_s: 600
-    command: {mode: recovery}      # foils free in heave against the generators
-  - name: transit home
-    duration_s: 900
-    sea: easing_follow             # turned for home: following seas
-    command: {speed_setpoint_m_s: 0.6}   # hybrid speed hold (free running: ~0.7 m/s)
-  - name: arrival
-    duration_s: 300
-    sea: swell_follow
-    command: {mode: propulsion}
+  - name: home
+    goto: {lat_deg: 50.70, lon_deg: -0.80}
+    time_limit_s: 5400
+    sea: swell
 
 report:
   plots: true
   csv: true
-  predict: true                    # spectral estimate for the fixed-PTO JONSWAP/PM legs
-  predict_frequencies: 6
-  predict_periods: 20
+  predict: false                   # the legs turn: the straight-course prediction does not apply

@@ -2,8 +2,9 @@
 # at about 30 deg to the waves, keep station at a point while the PTO recovers energy (hold:
 # face the waves and let the damping balance the drift of a tidal stream, thesis 5.6.6), then
 # home with the wind gone round to the west. Every leg ends on arrival (the report says so, or
-# that its time limit ended it). Through the node graph (`bash scripts/run_main.sh`) this takes
-# about a minute and a half of wall time. SI units; every key is described in
+# that its time limit ended it): about 205 s of sea time. The node graph (`bash
+# scripts/run_main.sh`) runs every leg's time limit, 240 s: about 1.5 min of wall time on two
+# free cores. SI units; every key is described in
 # wavefoil_twin/missions/spec.py and wavefoil_twin/missions/legs.py.
 name: default
 description: survey on FLEUR - a route out at an angle to the waves, station keeping with
@@ -33,19 +34,19 @@ legs:
       - {east_m: 7.0, north_m: 2.5}
       - {east_m: 14.0, north_m: 8.0}
     waypoint_radius_m: 2.0
-    time_limit_s: 75
+    time_limit_s: 65               # sails it in about 52 s
     sea: {type: jonswap, significant_height_m: 0.12, peak_period_s: 1.54, gamma: 3.3,
           n_components: 200, seed: 1, heading: head}     # from the east: FLEUR starts east
     command: {mode: propulsion}
   - name: station keeping
     station_keep: {east_m: 14.0, north_m: 8.0, radius_m: 3.0, method: hold, duration_s: 35}
-    time_limit_s: 55
+    time_limit_s: 45               # inside the radius at once: 35 s
     command: {station_keeping: true}   # hybrid, speed 0: the helm's hold sets the speed
     current: {speed_m_s: 0.22, direction_to_deg: 270}   # a tidal stream sets downwave
   - name: home
     goto: {east_m: 0.0, north_m: 0.0}
     waypoint_radius_m: 1.5
-    time_limit_s: 140
+    time_limit_s: 130              # a wide turn (no sharper with this rudder), about 116 s
     settle_s: 30
     sea: {type: jonswap, significant_height_m: 0.10, peak_period_s: 1.3, gamma: 3.3,
           n_components: 200, seed: 2, heading: following}   # the wind went round to the west

@@ -246,14 +246,40 @@ def setpoint_note(leg: Mapping) -> str:
     """'' when a leg's settled speed holds its speed setpoint (within 10 %, at least 0.02 m/s),
     else a short note saying by how much it missed; '' for legs without a setpoint."""
     target = leg['command'].get('speed_setpoint_m_s')
-    if target is None:
-        return ''
+    if target is None or (leg.get('navigation') or {}).get('kind') == 'station_keep':
+        return ''                       # station keeping: the helm sets the speed to hold
     miss = leg['mean_speed_settled_m_s'] - target
     if abs(miss) <= max(0.1 * target, 0.02):
         return ''
     return (f'; setpoint {target:.3f} m/s NOT reached ({miss:+.3f} m/s: the generator damping '
             'range cannot slow the vessel further)' if miss > 0 else
             f'; setpoint {target:.3f} m/s NOT reached ({miss:+.3f} m/s)')
+
+
+def navigation_text(nav: Mapping) -> str:
+    """A navigating leg's line: how it ended, when it arrived, the track, the station kept."""
+    if nav.get('kind') in (None, 'timed'):
+        return ''
+    parts = [nav['end_reason']]
+    if nav.get('arrival_time_s') is not None:
+        parts.append(f"arrival {nav['arrival_time_s']:.1f} s")
+    if nav.get('distance_sailed_m') is not None:
+        parts.append(f"sailed {nav['distance_sailed_m']:.1f} m")
+    if nav.get('cross_track_rms_m') is not None:
+        parts.append(f"cross-track RMS {nav['cross_track_rms_m']:.2f} m")
+    wps = nav.get('waypoints') or []
+    if wps:
+        parts.append(f"waypoints reached {sum(w['reached'] for w in wps)}/{len(wps)}")
+    st = nav.get('station')
+    if st and st['mean_distance_m'] is not None:
+        parts.append(f"station ({st['method']}, r {st['radius_m']:g} m) kept "
+                     f"{st['kept_s']:.1f} s: mean {st['mean_distance_m']:.2f} m, max "
+                     f"{st['max_distance_m']:.2f} m"
+                     + ('' if st['within_radius'] else ' OUTSIDE the radius')
+                     + f", {st['energy_kept_j']:.1f} J")
+    elif st:
+        parts.append(f"station ({st['method']}) never reached")
+    return f"{nav['kind']}: " + ', '.join(parts)
 
 
 def format_summary(summary: Mapping) -> str:
@@ -273,6 +299,9 @@ def format_summary(summary: Mapping) -> str:
                      f"{leg['distance_m']:.1f} m, P {leg['mean_power_w']:.3f} W, "
                      f"E {leg['energy_j']:.1f} J" + setpoint_note(leg)
                      + ('' if leg['complete'] else ' (partial)'))
+        nav_line = navigation_text(leg.get('navigation') or {})
+        if nav_line:
+            lines.append(f"     {nav_line}")
         for line in (leg.get('validity') or {}).get('outside', []):
             lines.append(f"     leg {leg['index'] + 1} OUTSIDE the model's range: {line}")
     tot = summary['totals']

@@ -133,16 +133,22 @@ def navigation_metrics(leg: 'Leg', ts: TimeSeries, *, complete: bool, dt_s: floa
         radius = leg.navigation.acceptance_radius_m or acceptance_radius_m
         out['waypoint_radius_m'] = radius
         out['waypoints'] = _waypoints(leg, ts, t0, radius)
-        if reason == ARRIVED:
-            out['arrival_time_s'] = t1 - t0
         if HELM.cross_track_m in ts:
             xt = ts[HELM.cross_track_m][1:]
             xt = xt[np.isfinite(xt)]
             out['cross_track_rms_m'] = float(np.sqrt(np.mean(xt ** 2))) if xt.size else None
+        reached = out['waypoints'][-1]['t_reached_s']
+        if reason == TIME_LIMIT and reached is not None and reached >= t1 - 1.5 * dt_s:
+            out['end_reason'] = reason = ARRIVED       # arrived on the limit's very step
+        if reason == ARRIVED:
+            out['arrival_time_s'] = t1 - t0
     elif leg.kind == 'station_keep':
         out['station'] = _station(leg, ts, t0)
         entered = out['station']['t_entered_s']
         out['arrival_time_s'] = None if entered is None else entered - t0
+        if reason == TIME_LIMIT and out['station']['kept_s'] >= \
+                leg.navigation.station_duration_s - 0.5 * dt_s:
+            out['end_reason'] = KEPT                   # kept its duration on the limit's step
     return out
 
 

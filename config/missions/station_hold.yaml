@@ -1,0 +1,26 @@
+# Station keeping by holding: one half of the thesis' 5.6.6 study (station_circle.yaml and
+# station_hold.yaml differ only in the method and the command; same sea, same tidal stream,
+# same point). `python -m wavefoil_twin.missions.study` runs both and prints the table.
+name: station_hold
+description: FLEUR keeps station at a point by hold in head seas and a 0.22 m/s tidal stream
+vessel: fleur
+overrides:
+  # FLEUR has no rudder: ASSUMED, the one of config/missions/default.yaml (autonaut5m.yaml's)
+  rudder.x_m: -0.8626
+  rudder.chord_m: 0.0908
+  rudder.span_m: 0.1816
+  rudder.max_angle_deg: 35.0
+  rudder.max_rate_deg_s: 14.84
+  helm.lookahead_m: 4.0            # the helm at tank scale, as in default.yaml
+  helm.course_filter_s: 10.0
+  helm.hold_kp_m_s_per_m: 0.06
+settle_s: 30.0
+record_interval_s: 0.05
+legs:
+  - name: station
+    station_keep: {east_m: 0.0, north_m: 0.0, radius_m: 3.0, method: hold, duration_s: 150}
+    time_limit_s: 150
+    sea: {type: jonswap, significant_height_m: 0.12, peak_period_s: 1.54, gamma: 3.3,
+          n_components: 200, seed: 1, heading: head}       # from the east
+    current: {speed_m_s: 0.22, direction_to_deg: 270}      # setting downwave
+    command: {station_keeping: true}   # hybrid: the helm sets the speed, the PTO damping follows
