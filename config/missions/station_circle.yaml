@@ -18,7 +18,7 @@ settle_s: 30.0
 record_interval_s: 0.05
 legs:
   - name: station
-    station_keep: {east_m: 0.0, north_m: 0.0, radius_m: 3.0, method: circle, duration_s: 150}
+    station_keep: {east_m: 0.0, north_m: 0.0, radius_m: 10.0, method: circle, duration_s: 150}
     time_limit_s: 150
     sea: {type: jonswap, significant_height_m: 0.12, peak_period_s: 1.54, gamma: 3.3,
           n_components: 200, seed: 1, heading: head}       # from the east

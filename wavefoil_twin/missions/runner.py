@@ -6,7 +6,12 @@
 ``send_command(command, t_s)`` (default: the control stepper's ``ControlStepper.command``) and
 ``set_sea_state(sea, t_s, transition_s)`` (default: every stepper with ``set_sea_state``, i.e.
 the wave source and the hull). ``before_step(n, t_s)`` is the same schedule as an
-``engine.run`` hook.
+``engine.run`` hook (timed legs only: it cannot see the helm).
+
+A mission with a goto, route or station_keep leg (or a heading) runs with a helm
+(``mission_vessel``) that sails the legs; a leg then ends on the step after which the helm's
+HELM.leg_index moves on (arrival, station kept, or the time limit), the rule the node graph's
+steppers follow too (``schedule.LegFollower``).
 
 SIGINT and SIGTERM during a run are caught as a flag the step loop polls, so the run stops at a
 step boundary and every leg that ran (the last one marked partial) is in the result; the

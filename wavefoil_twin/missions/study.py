@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 import copy
 import sys
-from pathlib import Path
 from typing import Sequence
 
 from wavefoil_twin.errors import EXIT_BAD_INPUT, TwinConfigError
@@ -42,7 +41,7 @@ def study_missions(files: Sequence[str] = PAIR, *, duration_s: float | None = No
     and time limit alike, ``current_m_s`` its current's speed."""
     missions = []
     for name in files:
-        path = find_mission(Path('missions') / name if not Path(name).is_file() else name)
+        path = find_mission(name)
         data = copy.deepcopy(load_yaml_mapping(path, 'mission file'))
         if duration_s is not None:
             for leg in data.get('legs') or []:
