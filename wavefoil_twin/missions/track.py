@@ -212,8 +212,10 @@ def write_geojson(result: 'MissionResult', path: str | Path) -> Path:
 def _arrow(ax, x: float, y: float, yaw: float, length: float, colour: str, label: str) -> None:
     ax.annotate('', xy=(x + length * math.cos(yaw), y + length * math.sin(yaw)), xytext=(x, y),
                 arrowprops={'arrowstyle': '-|>', 'color': colour, 'lw': 1.6})
-    ax.text(x + 1.1 * length * math.cos(yaw), y + 1.1 * length * math.sin(yaw), label,
-            color=colour, fontsize=7, ha='center', va='center')
+    c = math.cos(yaw)
+    ax.text(x + 1.1 * length * c, y + 1.1 * length * math.sin(yaw), label, color=colour,
+            fontsize=7, ha='left' if c > 0.3 else 'right' if c < -0.3 else 'center',
+            va='center')
 
 
 def _draw_leg_marks(ax, rec, length: float, colour: str) -> None:
@@ -235,9 +237,9 @@ def _draw_leg_marks(ax, rec, length: float, colour: str) -> None:
         _arrow(ax, x, y, waves_from_yaw_rad(leg.sea) + math.pi, length, colour,
                f'waves {leg.index + 1}')
     cur = leg.current_spec
-    if cur.get('speed_m_s', 0.0) > 0.0:
-        _arrow(ax, x, y, yaw_from_compass_deg(cur.get('direction_to_deg', 0.0)), 0.7 * length,
-               colour, f"current {cur['speed_m_s']:g} m/s")
+    if cur.get('speed_m_s', 0.0) > 0.0:         # drawn below the waves' arrow
+        _arrow(ax, x, y - 0.6 * length, yaw_from_compass_deg(cur.get('direction_to_deg', 0.0)),
+               0.7 * length, colour, f"current {cur['speed_m_s']:g} m/s")
 
 
 def plot_track(result: 'MissionResult', path: str | Path) -> Path:
