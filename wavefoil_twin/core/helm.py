@@ -7,7 +7,8 @@ Three layers, each a small piece, driven by ``HelmStepper`` (stepper 'helm'):
   rudder's angle and rate limits, and conditional integration as the anti-windup: the integral
   only moves while the command is not clipped, or when moving it takes the command off the
   limit. For the first-order Nomoto model T r' + r = K delta (Fossen 2011, eq. 7.15) the loop
-  with delta = kp e + ki int(e) - kd r is third order; with the default gains on the 5 m
+  with delta = kp e + ki int(e) - kd (r - r_ref) is third order (r_ref: the steady turn rate
+  the guidance asks, U/R on a station circle, else 0); with the default gains on the 5 m
   vessel (K ~ 0.04 1/s, T ~ 1 s at 0.55 m/s, core/maneuvering.py turn_gains) the dominant pole
   is near -K kp / (1 + K kd) and the response is close to critically damped.
 
@@ -30,16 +31,29 @@ Three layers, each a small piece, driven by ``HelmStepper`` (stepper 'helm'):
   0, u_max), where u_drift is the measured current against the waves (the vessel's velocity
   over ground minus through the water, low-passed), and the heading corrects the cross-wave
   offset by the LOS law), or ``auto``: hold while the sea allows it, circle otherwise. The
-  criterion: auto holds when the measured current against the waves is at least
-  ``auto_min_drift_m_s`` (there is a drift for the thrust to balance; in still water the
-  vessel cannot stop, it only sails slower) and turns to circling for the rest of the
-  station if holding leaves the vessel outside the station radius for ``auto_patience_s``
-  (the vessel cannot make way against the sea at maximum damping, or cannot slow down
-  enough). ``HELM.station_method`` says which method steers.
+  criterion, taken when the vessel first reaches the station: hold when the measured current
+  against the waves is at least ``auto_min_drift_ratio`` times the speed the vessel makes
+  through the water (low-passed; and at least MIN_DRIFT_M_S). The PTO damping only trims the
+  speed between its minimum- and maximum-damping values (on the 5 m vessel in its head sea
+  0.488 and 0.501 m/s in hybrid mode, 0.551 m/s with the foils locked), so a smaller drift
+  cannot be balanced: the vessel would sail off upwave; in still water it cannot stop at
+  all. Holding, auto turns to circling for the rest of the station if the vessel stays
+  outside the station radius for ``auto_patience_s`` (it cannot make way against the sea at
+  maximum damping, or cannot slow down enough). ``HELM.station_method`` and
+  ``HelmStepper.station_log`` say which method steers.
 
 Outside commands (``HelmStepper.command``: heading, rudder override, goal, station method)
 take precedence over the plan while fresh; after ``command_timeout_s`` without one the helm
-returns to the plan and counts a fallback.
+returns to the plan and counts a fallback. A goal is sailed to by the LOS law from where the
+vessel was when it came, and station is kept at it (``station_method``, or the command's); a
+station command alone keeps station where the vessel is. While outside commands steer, the plan's
+legs keep their time (a leg still ends at its time limit) but do not arrive.
+
+The plan: ``PlanLeg`` entries in order. A timed leg ends after ``max_steps`` steps, exactly as
+a mission's schedule; a goto or route leg on arrival at its last waypoint, a station_keep leg
+after ``station_steps`` steps once first inside the station radius, any leg at ``max_steps``.
+``HELM.leg_index`` at step n is the leg in force from step n + 1, so every stepper that follows
+the mission switches at the same step; ``HelmStepper.leg_log`` records (leg, step, reason).
 """
 from __future__ import annotations
 
@@ -58,6 +72,7 @@ STATION_CODES = {'none': 0.0, 'circle': 1.0, 'hold': 2.0}
 # why a plan leg ended (HelmStepper.leg_log)
 ARRIVED, KEPT, TIME_LIMIT, DURATION = 'arrived', 'kept', 'time limit', 'duration'
 TWO_PI = 2.0 * math.pi
+MIN_DRIFT_M_S = 0.05        # auto: no hold against a drift below this [m/s]
 __all__ = ['STATION_METHODS', 'LEG_KINDS', 'HelmParams', 'PlanLeg', 'HeadingPid',
            'HelmStepper', 'wrap_angle', 'los_course', 'circle_course', 'station_code_name']
 
@@ -105,14 +120,16 @@ class HelmParams:
     heading_kd_s: float = 4.0                   # rudder per yaw rate [rad / (rad/s)]
     lookahead_m: float = 25.0                   # LOS lookahead Delta (5 L: a slow vessel)
     acceptance_radius_m: float = 5.0            # a waypoint is reached inside it
-    station_radius_m: float = 25.0              # station keeping: the circle / hold radius
+    station_radius_m: float = 40.0              # station keeping: circle / hold radius (the
+                                                # 5 m vessel turns on 22 m at full rudder)
     station_method: str = 'circle'              # circle | hold | auto
     drift_correction: bool = True               # LOS steers the course over ground
     course_filter_s: float = 20.0               # low-pass of the current and the speed
     max_crab_deg: float = 30.0                  # largest crab angle the correction applies
     hold_kp_m_s_per_m: float = 0.02             # hold: speed setpoint per m upwave offset
     hold_max_speed_m_s: float = 1.0             # hold: largest speed setpoint
-    auto_min_drift_m_s: float = 0.2             # auto: hold from this current against waves
+    auto_min_drift_ratio: float = 0.8           # auto: hold from this current against the
+                                                # waves per speed through the water
     auto_patience_s: float = 120.0              # auto: outside the radius this long -> circle
     waves_from_yaw_rad: float = math.pi         # ENU yaw the waves come from (the config's)
     command_timeout_s: float | None = None      # watchdog (None: outside commands stay)
@@ -124,7 +141,7 @@ class HelmParams:
                     'hold_max_speed_m_s', 'auto_patience_s'):
             _positive(key, getattr(self, key))
         for key in ('heading_kp_rad_per_rad', 'heading_ki_per_s', 'heading_kd_s',
-                    'hold_kp_m_s_per_m', 'auto_min_drift_m_s'):
+                    'hold_kp_m_s_per_m', 'auto_min_drift_ratio'):
             _positive(key, getattr(self, key), allow_zero=True)
         if not (is_number(self.max_crab_deg, finite=True) and 0.0 <= self.max_crab_deg < 90.0):
             raise TwinConfigError(f'helm.max_crab_deg must be in [0, 90), got '
@@ -202,15 +219,22 @@ class HeadingPid:
         self.integral = 0.0
         self.command = command_rad
 
-    def rudder(self, error_rad: float, yaw_rate_rad_s: float, dt_s: float) -> float:
-        """The rudder command [rad] for heading error ``error_rad`` (already wrapped)."""
+    def rudder(self, error_rad: float, yaw_rate_rad_s: float, dt_s: float,
+               rate_ref_rad_s: float = 0.0) -> float:
+        """The rudder command [rad] for heading error ``error_rad`` (already wrapped), the
+        measured yaw rate and the setpoint's own steady rate ``rate_ref_rad_s`` (a turn the
+        guidance asks for, U/R on a station circle; 0 on a heading or a straight track)."""
         p = self.p
-        base = p.heading_kp_rad_per_rad * error_rad - p.heading_kd_s * yaw_rate_rad_s
+        base = (p.heading_kp_rad_per_rad * error_rad
+                - p.heading_kd_s * (yaw_rate_rad_s - rate_ref_rad_s))
         proposal = self.integral + p.heading_ki_per_s * error_rad * dt_s
         unclipped = base + proposal
-        limited = self._limit(unclipped, dt_s)
-        # integrate only while not clipped, or when the integration takes the command back
-        if limited == unclipped or (proposal - self.integral) * (unclipped - limited) < 0.0:
+        limit = p.max_rudder_rad
+        clipped = min(max(unclipped, -limit), limit)
+        # integrate only while the angle limit does not clip, or when the integration takes
+        # the command back (the rate limit is left out: the wave-frequency part of the yaw
+        # rate meets it briefly all the time, and would stop the integral for good)
+        if clipped == unclipped or (proposal - self.integral) * (unclipped - clipped) < 0.0:
             self.integral = proposal
         self.command = self._limit(base + self.integral, dt_s)
         return self.command
@@ -355,6 +379,8 @@ class HelmStepper:
         self._pos = (0.0, 0.0)
         self._current: list[float] | None = None    # low-passed ground - water velocity
         self._speed = 0.0                            # low-passed surge speed [m/s]
+        self._sway = 0.0                             # low-passed sway speed [m/s]
+        self._rate_ref = 0.0                         # yaw rate the guidance asks [rad/s]
         self._outputs = self._initial()
 
     # -- outside commands ---------------------------------------------------------------
@@ -503,25 +529,31 @@ class HelmStepper:
         c, s = math.cos(psi), math.sin(psi)
         ce, cn = ve - (u * c - v * s), vn - (u * s + v * c)
         if self._current is None:
-            self._current, self._speed = [ce, cn], u
+            self._current, self._speed, self._sway = [ce, cn], u, v
             return
         k = dt_s / (self.p.course_filter_s + dt_s)
         cur = self._current
         cur[0] += (ce - cur[0]) * k
         cur[1] += (cn - cur[1]) * k
         self._speed += (u - self._speed) * k
+        self._sway += (v - self._sway) * k
 
     def _crab_rad(self, chi_rad: float) -> float:
-        """The crab angle beta [rad] that makes good the course ``chi_rad`` in the measured
-        current: U sin(beta) = Vc across the course (+ to port), U the low-passed speed
-        through the water; within +-max_crab_deg. Taken from the world-fixed current, not
-        from the course made good, so it does not lag the vessel's turns."""
-        cur, speed = self._current, self._speed
+        """The crab angle [rad], heading minus course, that makes good the course ``chi_rad``:
+        the vessel's own drift angle through the water, atan2(v, u) of the low-passed surge
+        and sway (a turn's sideslip, the leeway of a sea on the beam), plus asin(Vc / U) of
+        the measured current Vc across the course (+ to port) at the speed U through the
+        water; within +-max_crab_deg. Both are taken in frames that do not turn with the
+        course made good (body axes, the world-fixed current), so the correction does not
+        lag the vessel's turns."""
+        cur, u, v = self._current, self._speed, self._sway
+        speed = math.hypot(u, v)
         if not self.p.drift_correction or cur is None or speed < 0.05:
             return 0.0
         across = -cur[0] * math.sin(chi_rad) + cur[1] * math.cos(chi_rad)
-        limit = math.sin(math.radians(self.p.max_crab_deg))
-        return math.asin(min(max(across / speed, -limit), limit))
+        limit = math.radians(self.p.max_crab_deg)
+        beta = math.atan2(v, u) + math.asin(min(max(across / speed, -1.0), 1.0))
+        return min(max(beta, -limit), limit)
 
     def _steer(self, target: _Target | None, pos, inputs, dt_s: float, key) -> dict:
         nan = math.nan
@@ -540,10 +572,12 @@ class HelmStepper:
             out[HELM.rudder_angle_rad] = self.pid.hold(target.rudder_rad, dt_s)
             return out
         heading = target.heading_rad
+        self._rate_ref = 0.0
         if heading is None:
             heading = self._guidance(target, pos, psi, out, key)
         out[HELM.heading_setpoint_rad] = heading
-        out[HELM.rudder_angle_rad] = self.pid.rudder(wrap_angle(heading - psi), r, dt_s)
+        out[HELM.rudder_angle_rad] = self.pid.rudder(wrap_angle(heading - psi), r, dt_s,
+                                                     self._rate_ref)
         return out
 
     def _guidance(self, target: _Target, pos, psi: float, out: dict, key) -> float:
@@ -576,8 +610,9 @@ class HelmStepper:
         st.inside_steps += 1
         if st.method == 'auto' and not st.decided:
             st.decided = True
-            st.steering = 'hold' if self._drift_against(target) >= p.auto_min_drift_m_s \
-                else 'circle'
+            drift = self._drift_against(target)
+            st.steering = 'hold' if drift >= max(p.auto_min_drift_ratio * self._speed,
+                                                 MIN_DRIFT_M_S) else 'circle'
             self.station_log.append((self._key_leg(), self._n, st.steering))
         elif st.method != 'auto' and not st.decided:
             st.decided, st.steering = True, st.method
@@ -592,6 +627,7 @@ class HelmStepper:
             chi, error = circle_course(pos, target.station, target.station_radius_m,
                                        p.lookahead_m)
             out[HELM.cross_track_m] = -error        # + inside the circle (to port, ccw)
+            self._rate_ref = self._speed / (target.station_radius_m + max(error, 0.0) + 1e-9)
             return wrap_angle(chi - self._crab_rad(chi))
         return self._hold(target, pos, out)
 
