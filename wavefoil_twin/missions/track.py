@@ -209,17 +209,26 @@ def write_geojson(result: 'MissionResult', path: str | Path) -> Path:
 
 
 # -- the track plot --------------------------------------------------------------------------------
-def _arrow(ax, x: float, y: float, yaw: float, length: float, colour: str, label: str) -> None:
-    ax.annotate('', xy=(x + length * math.cos(yaw), y + length * math.sin(yaw)), xytext=(x, y),
-                arrowprops={'arrowstyle': '-|>', 'color': colour, 'lw': 1.6})
-    c = math.cos(yaw)
-    ax.text(x + 1.1 * length * c, y + 1.1 * length * math.sin(yaw), label, color=colour,
-            fontsize=7, ha='left' if c > 0.3 else 'right' if c < -0.3 else 'center',
-            va='center')
+ARROW_PT = 14.0                     # half length of a direction arrow [points]
 
 
-def _draw_leg_marks(ax, rec, length: float, colour: str) -> None:
-    """A leg's waypoints or station circle, and arrows for its waves and current."""
+def _arrow(ax, k: int, yaw: float, colour: str, label: str) -> None:
+    """Direction arrow number ``k`` along the plot's lower edge (isotropic points, so the
+    direction reads true whatever the axes' shape), its label below it."""
+    anchor = (0.07 + 0.13 * k, 0.09)
+    dx, dy = ARROW_PT * math.cos(yaw), ARROW_PT * math.sin(yaw)
+    ax.annotate('', xy=anchor, xycoords='axes fraction', xytext=(-dx, -dy),
+                textcoords='offset points',
+                arrowprops={'arrowstyle': '-|>', 'color': colour, 'lw': 1.6,
+                            'shrinkA': 0, 'shrinkB': 0},
+                annotation_clip=False)
+    ax.annotate(label, xy=anchor, xycoords='axes fraction', xytext=(dx, -ARROW_PT - 8.0),
+                textcoords='offset points', color=colour, fontsize=7, ha='center')
+
+
+def _draw_leg_marks(ax, rec, colour: str, arrows: list, new_current: bool) -> None:
+    """A leg's waypoints or station circle; its waves' and current's directions (where they
+    change) appended to ``arrows`` as (yaw of travel, colour, label)."""
     from matplotlib.patches import Circle
     leg = rec.leg
     pts = leg.navigation.waypoints_m
@@ -231,20 +240,19 @@ def _draw_leg_marks(ax, rec, length: float, colour: str) -> None:
     elif pts:
         ax.plot([p[0] for p in pts], [p[1] for p in pts], ls=':', marker='o', ms=5,
                 color=colour, mfc='none')
-    x, y = rec.start_signals.get(HULL.east_m, 0.0), rec.start_signals.get(HULL.north_m, 0.0)
-    first = leg.index == 0 or leg.sea_changes
-    if first:
-        _arrow(ax, x, y, waves_from_yaw_rad(leg.sea) + math.pi, length, colour,
-               f'waves {leg.index + 1}')
+    if leg.index == 0 or leg.sea_changes:
+        arrows.append((waves_from_yaw_rad(leg.sea) + math.pi, colour,
+                       f'waves, leg {leg.index + 1}'))
     cur = leg.current_spec
-    if cur.get('speed_m_s', 0.0) > 0.0:         # drawn below the waves' arrow
-        _arrow(ax, x, y - 0.6 * length, yaw_from_compass_deg(cur.get('direction_to_deg', 0.0)),
-               0.7 * length, colour, f"current {cur['speed_m_s']:g} m/s")
+    if cur.get('speed_m_s', 0.0) > 0.0 and new_current:
+        arrows.append((yaw_from_compass_deg(cur.get('direction_to_deg', 0.0)), colour,
+                       f"current {cur['speed_m_s']:g} m/s, leg {leg.index + 1}"))
 
 
 def plot_track(result: 'MissionResult', path: str | Path) -> Path:
     """track.png: the track over ground (east, north) coloured by leg, waypoints, station
-    circles, arrows for the waves' travel and the current at each leg's start."""
+    circles, and along the lower edge arrows for the waves' travel and the current's set
+    (each leg's where they change)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     ts = result.timeseries
@@ -252,17 +260,18 @@ def plot_track(result: 'MissionResult', path: str | Path) -> Path:
     FigureCanvasAgg(fig)
     ax = fig.subplots()
     east, north = ts[HULL.east_m], ts[HULL.north_m]
-    pts = [p for rec in result.legs for p in rec.leg.navigation.waypoints_m]
-    xs = np.concatenate([east, [p[0] for p in pts]])
-    ys = np.concatenate([north, [p[1] for p in pts]])
-    length = 0.08 * max(float(np.ptp(xs)), float(np.ptp(ys)), 1.0)
+    arrows: list = []
+    previous_current: dict | None = None
     for rec in result.legs:
         colour = f'C{rec.leg.index % 10}'
         sel = (ts.t_s >= rec.t_start_s - 1e-9) & (ts.t_s <= rec.t_end_s + 1e-9)
         reason = (rec.metrics.get('navigation') or {}).get('end_reason', '')
         ax.plot(east[sel], north[sel], color=colour, lw=1.2,
                 label=f'{rec.leg.index + 1}: {rec.leg.name} ({rec.leg.kind}, {reason})')
-        _draw_leg_marks(ax, rec, length, colour)
+        _draw_leg_marks(ax, rec, colour, arrows, rec.leg.current_spec != previous_current)
+        previous_current = rec.leg.current_spec
+    for k, (yaw, colour, label) in enumerate(arrows[:7]):
+        _arrow(ax, k, yaw, colour, label)
     ax.plot([east[0]], [north[0]], marker='s', color='k', ms=6, label='start')
     ax.set_aspect('equal', adjustable='datalim')
     ax.set_xlabel('east [m]')
