@@ -17,9 +17,9 @@ overrides:
 settle_s: 30.0
 record_interval_s: 0.05
 legs:
-  - name: station
-    station_keep: {east_m: 0.0, north_m: 0.0, radius_m: 10.0, method: hold, duration_s: 150}
-    time_limit_s: 150
+  - name: station                  # 20 m: FLEUR turns on about 15 m with this rudder
+    station_keep: {east_m: 0.0, north_m: 0.0, radius_m: 20.0, method: hold, duration_s: 240}
+    time_limit_s: 240
     sea: {type: jonswap, significant_height_m: 0.12, peak_period_s: 1.54, gamma: 3.3,
           n_components: 200, seed: 1, heading: head}       # from the east
     current: {speed_m_s: 0.22, direction_to_deg: 270}      # setting downwave
