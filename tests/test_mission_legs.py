@@ -7,7 +7,7 @@ import pytest
 from wavefoil_twin.core.geodesy import GeoOrigin, geodetic_from_enu
 from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.missions.legs import origin_of, parse_point, waves_from_yaw_rad
-from wavefoil_twin.missions.spec import mission_from_dict
+from wavefoil_twin.missions.spec import load_mission, mission_from_dict
 
 SEA = {'type': 'regular', 'frequency_hz': 0.65, 'amplitude_m': 0.06, 'heading': 'head'}
 # FLEUR has no rudder: the one config/missions/default.yaml assumes
@@ -140,3 +140,19 @@ def test_bad_navigating_legs_name_the_key_value_and_range(edit, match):
     with pytest.raises(TwinConfigError, match=match) as info:
         mission_from_dict(_edit(edit), source='m.yaml')
     assert str(info.value).startswith('m.yaml: ') and '\n' not in str(info.value)
+
+
+def test_the_shipped_missions_navigate():
+    default = load_mission('default')
+    assert [leg.kind for leg in default.legs] == ['route', 'station_keep', 'goto']
+    assert default.vessel_cfg['rudder']['chord_m'] > 0.0          # the assumed rudder
+    station = default.legs[1].navigation
+    assert (station.station_method, station.station_radius_m) == ('hold', 3.0)
+    assert default.legs[2].navigation.waypoints_m == ((0.0, 0.0),)
+    ocean = load_mission('autonaut_ocean.yaml')
+    assert ocean.duration_s >= 3 * 3600.0
+    buoy = [leg for leg in ocean.legs if leg.kind == 'station_keep']
+    assert len(buoy) == 1 and buoy[0].navigation.station_duration_s >= 1800.0
+    assert buoy[0].current_spec['speed_m_s'] > 0.0
+    goto = next(leg for leg in ocean.legs if leg.kind == 'goto')
+    assert goto.navigation.waypoints_m == buoy[0].navigation.waypoints_m   # the buoy
