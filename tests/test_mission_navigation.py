@@ -75,6 +75,8 @@ def test_the_helm_ends_each_leg_and_the_report_says_why(engine):
     assert st['energy_kept_j'] > 0.0                                     # hold recovers
     assert result.legs[2].t_end_s - result.legs[2].t_start_s == pytest.approx(3.0)
     assert far['arrival_time_s'] is None and not far['waypoints'][0]['reached']
+    assert out['waypoint_radius_m'] == 1.0                       # the leg's own
+    assert far['waypoint_radius_m'] == helm.p.acceptance_radius_m   # else the helm's
     assert steady['kind'] == 'timed' and result.legs[3].metrics['duration_s'] == pytest.approx(
         2.0)
     assert result.timeseries.t_s[-1] == pytest.approx(result.legs[-1].t_end_s)

@@ -50,7 +50,7 @@ def acceptance_radius_m(steppers: Sequence) -> float:
     """The helm's waypoint acceptance radius [m] (its params'), else the default."""
     for s in steppers:
         if s.name == 'helm':
-            value = getattr(getattr(s, 'params', None), 'acceptance_radius_m', None)
+            value = getattr(getattr(s, 'p', None), 'acceptance_radius_m', None)
             if value is not None:
                 return float(value)
     return DEFAULT_ACCEPTANCE_RADIUS_M
