@@ -2,7 +2,7 @@
 # Froude scaled) off Selsey Bill (the local frame's origin: 50.70 N, 0.80 W, GeoOrigin's
 # default; `--set navigation.origin_latitude_deg=...` moves it). Out along a route into a
 # south-westerly sea that builds, to a buoy (lat/lon) where the vessel keeps station for 40 min
-# in a 0.6 m/s tidal stream (method auto: hold, thesis 5.6.6, while the stream sets against the
+# in a 0.55 m/s tidal stream (method auto: hold, thesis 5.6.6, while the stream sets against the
 # waves, circling otherwise), a survey box round the buoy as the sea eases, and home. Each leg
 # ends on arrival or at its time limit (the report says which); planned at most 5.25 h of sea
 # time, about 3.5 h sailed. Full-scale SI units. Expect a quarter of an hour of wall time on
@@ -45,7 +45,7 @@ legs:
                    duration_s: 2400}
     time_limit_s: 3600
     command: {station_keeping: true}     # hybrid: the helm's hold sets the speed
-    current: {speed_m_s: 0.6, direction_to_deg: 45}      # the flood sets north-east, downwave
+    current: {speed_m_s: 0.55, direction_to_deg: 45}     # the flood sets north-east, downwave
   - name: survey box
     route:                         # east, north and west round the buoy
       - {lat_deg: 50.682017, lon_deg: -0.767457}
