@@ -1,11 +1,11 @@
 # A multi-hour ocean survey on the 5 m AutoNaut-size vessel (config/autonaut5m.yaml, FLEUR
 # Froude scaled) off Selsey Bill (the local frame's origin: 50.70 N, 0.80 W, GeoOrigin's
 # default; `--set navigation.origin_latitude_deg=...` moves it). Out along a route into a
-# south-westerly sea that builds, to a buoy (lat/lon) where the vessel keeps station for 40 min
-# in a 0.55 m/s tidal stream (method auto: hold, thesis 5.6.6, while the stream sets against the
-# waves, circling otherwise), a survey box round the buoy as the sea eases, and home. Each leg
-# ends on arrival or at its time limit (the report says which); planned at most 5.25 h of sea
-# time, about 3.5 h sailed. Full-scale SI units. Expect a quarter of an hour of wall time on
+# south-westerly sea that builds, to a buoy (lat/lon) as the flood sets in (0.55 m/s), where
+# the vessel keeps station for 40 min (method auto: hold, thesis 5.6.6, while the stream sets
+# against the waves, circling otherwise), a survey box round the buoy as the sea eases, and
+# home. Each leg ends on arrival or at its time limit (the report says which); planned at most
+# 5.25 h of sea time. Full-scale SI units. Expect a quarter of an hour of wall time or more on
 # the engine (a progress bar shows sim time and ETA on a terminal). The vessel is the
 # Froude-scaled FLEUR (490 kg), not an AutoNaut's published particulars (`vessel:
 # ../autonaut.yaml`, 250 kg); the report's first line and summary.json name the vessel sailed.
@@ -40,12 +40,14 @@ legs:
     goto: {lat_deg: 50.682018, lon_deg: -0.774532}      # the buoy, 1.2 km south-south-east
     time_limit_s: 2700
     sea: fresh                     # the sea builds
+    current: {speed_m_s: 0.55, direction_to_deg: 45}     # the flood sets north-east, downwave
   - name: station at the buoy
     station_keep: {lat_deg: 50.682018, lon_deg: -0.774532, radius_m: 50.0, method: auto,
                    duration_s: 2400}
     time_limit_s: 3600
     command: {station_keeping: true}     # hybrid: the helm's hold sets the speed
-    current: {speed_m_s: 0.55, direction_to_deg: 45}     # the flood sets north-east, downwave
+    # the flood still running: auto holds when the current it has measured against the waves
+    # is at least helm.auto_min_drift_ratio of the speed through the water
   - name: survey box
     route:                         # east, north and west round the buoy
       - {lat_deg: 50.682017, lon_deg: -0.767457}
