@@ -1,7 +1,7 @@
 # A multi-hour ocean survey on the 5 m AutoNaut-size vessel (config/autonaut5m.yaml, FLEUR
 # Froude scaled) off Selsey Bill (the local frame's origin: 50.70 N, 0.80 W, GeoOrigin's
 # default; `--set navigation.origin_latitude_deg=...` moves it). Out along a route into a
-# south-westerly sea that builds, to a buoy (lat/lon) as the flood sets in (0.55 m/s), where
+# south-westerly sea that builds, to a buoy (lat/lon) as the flood sets in (0.3 m/s), where
 # the vessel keeps station for 40 min (method auto: hold, thesis 5.6.6, while the stream sets
 # against the waves, circling otherwise), a survey box round the buoy as the sea eases, and
 # home. Each leg ends on arrival or at its time limit (the report says which); planned at most
@@ -40,7 +40,7 @@ legs:
     goto: {lat_deg: 50.682018, lon_deg: -0.774532}      # the buoy, 1.2 km south-south-east
     time_limit_s: 2700
     sea: fresh                     # the sea builds
-    current: {speed_m_s: 0.55, direction_to_deg: 45}     # the flood sets north-east, downwave
+    current: {speed_m_s: 0.3, direction_to_deg: 45}      # the flood sets north-east, downwave
   - name: station at the buoy
     station_keep: {lat_deg: 50.682018, lon_deg: -0.774532, radius_m: 50.0, method: auto,
                    duration_s: 2400}
