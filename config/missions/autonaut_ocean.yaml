@@ -42,7 +42,7 @@ legs:
     sea: fresh                     # the sea builds
     current: {speed_m_s: 0.3, direction_to_deg: 45}      # the flood sets north-east, downwave
   - name: station at the buoy
-    station_keep: {lat_deg: 50.682018, lon_deg: -0.774532, radius_m: 50.0, method: auto,
+    station_keep: {lat_deg: 50.682018, lon_deg: -0.774532, radius_m: 100.0, method: auto,
                    duration_s: 2400}
     time_limit_s: 3600
     command: {station_keeping: true}     # hybrid: the helm's hold sets the speed
