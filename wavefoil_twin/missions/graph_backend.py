@@ -5,6 +5,10 @@ factory), and the stepper carries the mission's schedule (``wavefoil_twin.missio
 the engine runner's): at a leg's first step the control stepper takes the leg's command and the
 sea-aware steppers (wave source, hull) cross-fade to the leg's sea state. The schedule is part
 of the model, not a message, so the lockstep graph stays deterministic and reproduces the engine.
+In a mission with a helm the legs switch when the helm's HELM.leg_index (a topic like any other
+signal) changes, on the same step as in the engine; the legs as run are read back from the
+recorded leg index. The graph runs every leg to its time limit (the clock's duration is fixed
+when it starts); the steps after the helm ended the last leg are not part of the result.
 """
 from __future__ import annotations
 
@@ -15,27 +19,37 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from wavefoil_twin.core.signals import HELM
 from wavefoil_twin.errors import Interrupted, InterruptFlag
 from wavefoil_twin.missions.report import leg_metrics
-from wavefoil_twin.missions.runner import LegRecord, MissionResult
-from wavefoil_twin.missions.schedule import Schedule, SeaSwitch
+from wavefoil_twin.missions.runner import LegRecord, MissionResult, mission_vessel
+from wavefoil_twin.missions.schedule import (
+    LegFollower,
+    Schedule,
+    SeaSwitch,
+    leg_windows,
+    settle_s,
+)
 from wavefoil_twin.missions.spec import Mission, load_mission
+from wavefoil_twin.missions.track import acceptance_radius_m
 from wavefoil_twin.sim import validity
 from wavefoil_twin.sim.engine import TimeSeries
 from wavefoil_twin.sim.metrics import foil_ids
-from wavefoil_twin.sim.model import build_vessel
 
 MODEL = 'wavefoil_twin.missions.graph_backend:mission_steppers'
 
 
 class ScheduledStepper:
-    """A stepper that applies the mission's legs to itself at each leg's first step."""
+    """A stepper that applies the mission's legs to itself at each leg's first step (the
+    schedule's, or when the helm's HELM.leg_index changes: ``schedule.LegFollower``)."""
 
     def __init__(self, inner, mission: Mission):
         self._inner = inner
-        self._schedule = Schedule(mission)
+        self._follower = LegFollower(mission)
         self._sea = SeaSwitch(mission)
         self._is_control = inner.name == 'control'
+        if self._follower.follows_helm and HELM.leg_index not in inner.input_signals:
+            self.input_signals = tuple(inner.input_signals) + (HELM.leg_index,)
 
     def __getattr__(self, name):
         return getattr(self._inner, name)
@@ -44,7 +58,7 @@ class ScheduledStepper:
         return self._inner.initial_outputs()
 
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
-        leg = self._schedule.starting_at(int(round(t_s / dt_s)) + 1)
+        leg = self._follower.switch_at(int(round(t_s / dt_s)) + 1, inputs)
         if leg is not None:
             if self._is_control:
                 self._inner.command(**leg.command.kwargs())
@@ -62,7 +76,7 @@ def model_config(mission_file: str, overrides: Sequence[str] = ()) -> dict:
 def mission_steppers(mission_file: str, overrides: Sequence[str] = ()) -> list:
     """The graph's model factory: the mission's vessel with the leg schedule built in."""
     mission = load_mission(mission_file, list(overrides))
-    steppers = build_vessel(mission.start_config()).steppers
+    steppers = mission_vessel(mission).steppers
     return [ScheduledStepper(s, mission)
             if s.name == 'control' or hasattr(s, 'set_sea_state') else s for s in steppers]
 
@@ -73,23 +87,24 @@ def result_from_timeseries(mission: Mission, ts: TimeSeries, *, wall_s: float,
     """Leg records and metrics from a whole-mission time series (the graph's bag), on the
     schedule the engine runs."""
     names, rows, t = ts.names, ts.values, ts.t_s
-    hull = validity.hull_stepper(build_vessel(mission.start_config()).steppers)
+    steppers = mission_vessel(mission).steppers
+    hull = validity.hull_stepper(steppers)
+    acceptance = acceptance_radius_m(steppers)
+    follow = mission.steers and HELM.leg_index in ts
     records = []
-    for slot in Schedule(mission).slots:
-        t0, t1 = slot.t_start_s, slot.t_end_s
-        if t.size == 0 or t[-1] < t0 + 0.5 * mission.dt_s:
-            break
+    for leg, t0, t1, done in leg_windows(mission, t, ts[HELM.leg_index] if follow else None):
         sel = (t > t0 + 1e-9) & (t <= t1 + 1e-9)
         i0 = int(np.searchsorted(t, t0 - 1e-9))
-        done = bool(t[-1] >= t1 - 1e-9)
-        rec = LegRecord(leg=slot.leg, t_start_s=t0, t_end_s=min(t1, float(t[-1])),
-                        complete=done, start_signals=dict(zip(names, rows[i0])),
+        rec = LegRecord(leg=leg, t_start_s=t0, t_end_s=t1, complete=done,
+                        start_signals=dict(zip(names, rows[i0])),
                         end_signals=dict(zip(names, rows[sel][-1] if sel.any() else rows[i0])))
-        rec.metrics = leg_metrics(rec, names, t[sel], rows[sel], slot.settle_s, hull)
+        rec.metrics = leg_metrics(rec, names, t[sel], rows[sel], settle_s(mission, leg), hull,
+                                  dt_s=mission.dt_s, acceptance_radius_m=acceptance)
         records.append(rec)
-        if not done:
-            break
     complete = bool(error is None and len(records) == len(mission.legs) and records[-1].complete)
+    if records and records[-1].complete and len(records) == len(mission.legs):
+        keep = t <= records[-1].t_end_s + 1e-9      # the steps after the mission's end
+        t, rows = t[keep], rows[keep]
     series = TimeSeries(list(names), t, rows, complete=complete, error=error)
     vessel_foils = tuple(foil_ids(series))
     return MissionResult(mission=mission, timeseries=series, legs=records, complete=complete,
