@@ -139,6 +139,7 @@ maneuvering:                       # sway/yaw model (core/maneuvering.py)
 #   acceptance_radius_m: 5.0
 #   station_radius_m: 40.0
 #   station_method: circle
+#   orbit_fraction: 0.8            # circle: orbit radius / station radius, in [0.1, 1]
 
 simulation:
   duration_s: 90.0                 # 60 s x sqrt(lambda)

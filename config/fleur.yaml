@@ -153,6 +153,7 @@ navigation:
 #   acceptance_radius_m: 5.0       # a waypoint is reached inside it [m]
 #   station_radius_m: 40.0         # station keeping radius [m]: circle orbit, hold limit
 #   station_method: circle         # circle | hold | auto (default of station keeping)
+#   orbit_fraction: 0.8            # circle: orbit radius / station radius, in [0.1, 1]
 #   drift_correction: true         # LOS steers the course over ground (crab angle from the
 #   #                                measured current and drift angle); false: the heading
 #   course_filter_s: 20.0          # low-pass of the measured current, speed and sway [s]

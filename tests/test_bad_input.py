@@ -322,18 +322,23 @@ def test_real_processes_exit_2_with_one_line(corpus, tmp_path):
 
 
 def test_mutated_configs_load_or_are_refused_in_one_line(tmp_path):
-    """40 random edits of fleur.yaml (fixed seeds): loading gives a config or a one-line
-    TwinConfigError, never another exception."""
+    """40 random edits of fleur.yaml's keys and values (fixed seeds; comments, most of the
+    file, are left alone so that the edits reach the checks): loading gives a config or a
+    one-line TwinConfigError, never another exception."""
     from wavefoil_twin.errors import TwinConfigError
     from wavefoil_twin.sim.config import load_config
     source = (ROOT / 'config' / 'fleur.yaml').read_text()
     path = tmp_path / 'mutant.yaml'
+    data, at = [], 0                     # positions of the characters before any '#'
+    for line in source.splitlines(keepends=True):
+        data += range(at, at + len(line.split('#', 1)[0]))
+        at += len(line)
     refused_count = 0
     for seed in range(40):
         rng = random.Random(seed)
         text = list(source)
         for _ in range(rng.randint(1, 6)):
-            text[rng.randrange(len(text))] = rng.choice('0123456789.-+e_:{}[],&*!#\n abxyzE\'"')
+            text[rng.choice(data)] = rng.choice('0123456789.-+e_:{}[],&*!#\n abxyzE\'"')
         path.write_text(''.join(text))
         try:
             load_config(path)

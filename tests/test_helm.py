@@ -197,19 +197,21 @@ def test_timed_legs_switch_at_exactly_their_steps():
 # -- station keeping --------------------------------------------------------------------------
 
 def test_circle_station_keeping_stays_on_the_circle_over_orbits_in_a_sea():
-    """Orbit a point at 40 m (the default radius), starting on the circle: the course goes all
-    round the head sea (head, beam, following; the speed swings from 0.5 to 0.9 m/s) and the
-    distance stays within the radius +- 3 m, about 0.4 m outside it on average (the turn's
-    sideslip is part of the crab angle the guidance corrects)."""
-    radius = 40.0
-    plan = [PlanLeg(kind='station_keep', waypoints_m=((0.0, radius),), max_steps=10 ** 6,
+    """Keep station within 50 m: the orbit is 40 m (orbit_fraction 0.8). Starting on the orbit,
+    the course goes all round the head sea (head, beam, following; the speed swings from 0.5 to
+    0.9 m/s) and the distance stays within the orbit +- 3 m, about 0.4 m outside it on average
+    (the turn's sideslip is part of the crab angle the guidance corrects), always inside the
+    station radius."""
+    radius, orbit = 50.0, 40.0
+    plan = [PlanLeg(kind='station_keep', waypoints_m=((0.0, orbit),), max_steps=10 ** 6,
                     station_steps=10 ** 6, station_radius_m=radius, station_method='circle')]
     ts, helm = run_plan(plan, 800.0)
     d = ts[HELM.distance_to_target_m][1:]
-    bearing = np.unwrap(np.arctan2(ts[HULL.north_m] - radius, ts[HULL.east_m]))
+    bearing = np.unwrap(np.arctan2(ts[HULL.north_m] - orbit, ts[HULL.east_m]))
     assert (bearing[-1] - bearing[0]) / (2 * math.pi) > 1.8          # orbits, counter-clockwise
-    assert np.abs(d - radius).max() < 3.0
-    assert abs((d - radius).mean()) < 1.0
+    assert np.abs(d - orbit).max() < 3.0
+    assert abs((d - orbit).mean()) < 1.0
+    assert d.max() < radius
     assert set(ts[HELM.station_method][1:]) == {1.0}
     assert helm.station_log == [(0, 1, 'circle')]
 

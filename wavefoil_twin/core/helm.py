@@ -23,9 +23,10 @@ Three layers, each a small piece, driven by ``HelmStepper`` (stepper 'helm'):
   steady state of de/dt = U sin(psi - alpha) + Vc = 0). A waypoint is reached inside its
   acceptance radius; an intermediate one also when the vessel has passed it along the track.
 
-* Station keeping at a point, by ``circle`` (the LOS law on the circle of the station radius
-  about the point, counter-clockwise: chi_d = theta + pi/2 + atan(e / Delta) with theta the
-  bearing from the point and e = d - R), ``hold`` (thesis 5.6.6: head into the waves and let
+* Station keeping at a point, by ``circle`` (the LOS law on the orbit, a circle of
+  ``orbit_fraction`` times the station radius about the point, so that a drift or the turn's
+  overshoot stays inside the radius; counter-clockwise: chi_d = theta + pi/2 + atan(e /
+  Delta) with theta the bearing from the point and e = d - R_orbit), ``hold`` (thesis 5.6.6: head into the waves and let
   the controller's speed hold set the PTO damping; the speed setpoint comes from a
   proportional loop on the along-wave distance s from the point, u_set = clip(u_drift - k s,
   0, u_max), where u_drift is the measured current against the waves (the vessel's velocity
@@ -123,6 +124,8 @@ class HelmParams:
     station_radius_m: float = 40.0              # station keeping: circle / hold radius (the
                                                 # 5 m vessel turns on 22 m at full rudder)
     station_method: str = 'circle'              # circle | hold | auto
+    orbit_fraction: float = 0.8                 # circle: orbit radius / station radius, so a
+                                                # drift or a turn's overshoot stays inside
     drift_correction: bool = True               # LOS steers the course over ground
     course_filter_s: float = 20.0               # low-pass of the current and the speed
     max_crab_deg: float = 30.0                  # largest crab angle the correction applies
@@ -146,6 +149,9 @@ class HelmParams:
         if not (is_number(self.max_crab_deg, finite=True) and 0.0 <= self.max_crab_deg < 90.0):
             raise TwinConfigError(f'helm.max_crab_deg must be in [0, 90), got '
                                   f'{shown(self.max_crab_deg)}')
+        if not (is_number(self.orbit_fraction, finite=True) and 0.1 <= self.orbit_fraction <= 1.0):
+            raise TwinConfigError(f'helm.orbit_fraction must be in [0.1, 1], got '
+                                  f'{shown(self.orbit_fraction)}')
         if not isinstance(self.drift_correction, bool):
             raise TwinConfigError(f'helm.drift_correction must be true or false, got '
                                   f'{shown(self.drift_correction)}')
@@ -633,10 +639,10 @@ class HelmStepper:
                 self.station_log.append((self._key_leg(), self._n, 'circle'))
         out[HELM.station_method] = STATION_CODES[st.steering]
         if st.steering == 'circle':
-            chi, error = circle_course(pos, target.station, target.station_radius_m,
-                                       p.lookahead_m)
-            out[HELM.cross_track_m] = -error        # + inside the circle (to port, ccw)
-            self._rate_ref = self._speed / (target.station_radius_m + max(error, 0.0) + 1e-9)
+            orbit = p.orbit_fraction * target.station_radius_m
+            chi, error = circle_course(pos, target.station, orbit, p.lookahead_m)
+            out[HELM.cross_track_m] = -error        # + inside the orbit (to port, ccw)
+            self._rate_ref = self._speed / (orbit + max(error, 0.0) + 1e-9)
             return wrap_angle(chi - self._crab_rad(chi))
         return self._hold(target, pos, out)
 

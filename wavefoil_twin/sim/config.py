@@ -106,7 +106,8 @@ SCHEMA: dict[str, Any] = {
     # the helm (core/helm.py; sim/model.py helm_params): full-scale values, not scaled
     'helm': {'heading_kp_rad_per_rad': float, 'heading_ki_per_s': float,
              'heading_kd_s': float, 'lookahead_m': float, 'acceptance_radius_m': float,
-             'station_radius_m': float, 'station_method': str, 'drift_correction': bool,
+             'station_radius_m': float, 'station_method': str, 'orbit_fraction': float,
+             'drift_correction': bool,
              'course_filter_s': float, 'max_crab_deg': float, 'hold_kp_m_s_per_m': float,
              'hold_max_speed_m_s': float, 'auto_min_drift_ratio': float,
              'auto_patience_s': float},
@@ -232,6 +233,7 @@ BOUNDS: dict[str, Range] = {
     'helm.heading_kp_rad_per_rad': Range(0.0, 100.0), 'helm.heading_ki_per_s': Range(0.0, 10.0),
     'helm.heading_kd_s': Range(0.0, 1000.0), 'helm.lookahead_m': _POS,
     'helm.acceptance_radius_m': _POS, 'helm.station_radius_m': _POS,
+    'helm.orbit_fraction': Range(0.1, 1.0),
     'helm.course_filter_s': _POS, 'helm.max_crab_deg': Range(0.0, 90.0, hi_open=True),
     'helm.hold_kp_m_s_per_m': Range(0.0, 10.0), 'helm.hold_max_speed_m_s': Range(0.0, 20.0,
                                                                                   lo_open=True),
