@@ -27,9 +27,9 @@ Three layers, each a small piece, driven by ``HelmStepper`` (stepper 'helm'):
   ``orbit_fraction`` times the station radius about the point, so that a drift or the turn's
   overshoot stays inside the radius; counter-clockwise: chi_d = theta + pi/2 + atan(e /
   Delta) with theta the bearing from the point and e = d - R_orbit), ``hold`` (thesis 5.6.6:
-  head into the waves and let the controller's speed hold set the PTO damping; the speed setpoint comes from a
-  proportional loop on the along-wave distance s from the point, u_set = clip(u_drift - k s,
-  0, u_max), where u_drift is the measured current against the waves (the vessel's velocity
+  head into the waves and let the controller's speed hold set the PTO damping; the speed
+  setpoint comes from a proportional loop on the along-wave distance s from the point,
+  u_set = clip(u_drift - k s, 0, u_max), where u_drift is the measured current against the waves (the vessel's velocity
   over ground minus through the water, low-passed), and the heading corrects the cross-wave
   offset by the LOS law), or ``auto``: hold while the sea allows it, circle otherwise. The
   criterion, taken when the vessel first reaches the station: hold when the measured current
