@@ -25,23 +25,22 @@ Three layers, each a small piece, driven by ``HelmStepper`` (stepper 'helm'):
 
 * Station keeping at a point, by ``circle`` (the LOS law on the orbit, a circle of
   ``orbit_fraction`` times the station radius about the point, so that a drift or the turn's
-  overshoot stays inside the radius; counter-clockwise: chi_d = theta + pi/2 + atan(e /
-  Delta) with theta the bearing from the point and e = d - R_orbit), ``hold`` (thesis 5.6.6:
-  head into the waves and let the controller's speed hold set the PTO damping; the speed
-  setpoint comes from a proportional loop on the along-wave distance s from the point,
-  u_set = clip(u_drift - k s, 0, u_max), where u_drift is the measured current against the waves (the vessel's velocity
-  over ground minus through the water, low-passed), and the heading corrects the cross-wave
-  offset by the LOS law), or ``auto``: hold while the sea allows it, circle otherwise. The
-  criterion, taken when the vessel first reaches the station: hold when the measured current
-  against the waves is at least ``auto_min_drift_ratio`` times the speed the vessel makes
-  through the water (low-passed; and at least MIN_DRIFT_M_S). The PTO damping only trims the
-  speed between its minimum- and maximum-damping values (on the 5 m vessel in its head sea
-  0.488 and 0.501 m/s in hybrid mode, 0.551 m/s with the foils locked), so a smaller drift
-  cannot be balanced: the vessel would sail off upwave; in still water it cannot stop at
-  all. Holding, auto turns to circling for the rest of the station if the vessel stays
-  outside the station radius for ``auto_patience_s`` (it cannot make way against the sea at
-  maximum damping, or cannot slow down enough). ``HELM.station_method`` and
-  ``HelmStepper.station_log`` say which method steers.
+  overshoot stays inside the radius; counter-clockwise: chi_d = theta + pi/2 + atan(e / Delta)
+  with theta the bearing from the point and e = d - R_orbit), ``hold`` (thesis 5.6.6: head into
+  the waves and let the controller's speed hold set the PTO damping; the speed setpoint comes from
+  a proportional loop on the along-wave distance s from the point, u_set = clip(u_drift - k s, 0,
+  u_max), where u_drift is the measured current against the waves (the vessel's velocity over
+  ground minus through the water, low-passed), and the heading corrects the cross-wave offset by
+  the LOS law), or ``auto``: hold while the sea allows it, circle otherwise. The criterion, taken
+  when the vessel first reaches the station: hold when the measured current against the waves is
+  at least ``auto_min_drift_ratio`` times the speed the vessel makes through the water (low-
+  passed; and at least MIN_DRIFT_M_S). The PTO damping only trims the speed between its minimum-
+  and maximum-damping values (on the 5 m vessel in its head sea 0.488 and 0.501 m/s in hybrid
+  mode, 0.551 m/s with the foils locked), so a smaller drift cannot be balanced: the vessel would
+  sail off upwave; in still water it cannot stop at all. Holding, auto turns to circling for the
+  rest of the station if the vessel stays outside the station radius for ``auto_patience_s`` (it
+  cannot make way against the sea at maximum damping, or cannot slow down enough).
+  ``HELM.station_method`` and ``HelmStepper.station_log`` say which method steers.
 
 Outside commands (``HelmStepper.command``: heading, rudder override, goal, station method)
 take precedence over the plan while fresh; after ``command_timeout_s`` without one the helm
