@@ -6,5 +6,6 @@ bash scripts/setup_env.sh
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
 .venv/bin/ruff check --line-length 100 wavefoil_twin tests scripts launch
-.venv/bin/python -m pytest -q --durations=25 tests
+# two workers: the suite is CPU-bound and CI has two cores; graph tests each lock a DDS domain
+.venv/bin/python -m pytest -q -n "${WAVEFOIL_TEST_WORKERS:-2}" --durations=25 tests
 bash scripts/colcon_check.sh
