@@ -9,6 +9,8 @@ from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
+from geometry_msgs.msg import TwistStamped
+from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64, String
 
 from wavefoil_twin.errors import TwinConfigError
@@ -111,15 +113,31 @@ def test_mode_controller_rejects_invalid_commands_and_keeps_the_previous(ctx):
         while not cond() and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
         return cond()
+    clock_pub = pub_node.create_publisher(Clock, '/clock', qos.CLOCK)
+    twist_pub = pub_node.create_publisher(TwistStamped, 'hull/twist', qos.LOCKSTEP)
+
+    def step(n):
+        """Tick t(n) and the hull's step n-1 sample: the controller computes step n."""
+        twist = TwistStamped()
+        twist.header.stamp.nanosec = 10_000_000 * (n - 1)
+        twist.twist.linear.x = 0.3
+        twist_pub.publish(twist)
+        tick = Clock()
+        tick.clock.nanosec = 10_000_000 * n
+        clock_pub.publish(tick)
+        return spin_until(lambda: node.core.n == n)
     try:
         assert spin_until(lambda: mode_pub.get_subscription_count() == 1)
+        clock_pub.publish(Clock())                     # t = 0: the initial outputs
+        assert spin_until(lambda: node.core.n == 0)
         mode_pub.publish(String(data='recovery'))
         assert spin_until(lambda: node.accepted)
-        assert node.stepper.mode == 'recovery'
+        assert node.stepper.mode == 'propulsion'       # taken between steps: from step 1
+        assert step(1) and node.stepper.mode == 'recovery'
         mode_pub.publish(String(data='warp'))
         damping_pub.publish(Float64(data=-3.0))
-        assert spin_until(lambda: len(node.rejected) == 2)
-        assert node.stepper.mode == 'recovery'
+        assert spin_until(lambda: len(node.rejected) == 2)   # refused on arrival
+        assert step(2) and node.stepper.mode == 'recovery'
         assert {r[0] for r in node.rejected} == {'mode', 'pto_damping_n_s_m'}
         assert all(r[2] for r in node.rejected)       # every rejection carries its reason
     finally:

@@ -145,7 +145,8 @@ Gaussian noise (`navigation.noise`, seeded by `navigation.seed` and the step ind
 every run and layout); each covariance field holds the configured variances, 0 = exact
 (simulated truth).
 
-/tf (`tf2_msgs/msg/TFMessage`, absolute name): `odom -> base_link` (the odom pose) and
+/tf (`tf2_msgs/msg/TFMessage`; relative `tf`, so `/NS/tf` under `--namespace NS`, as Nav2's
+robots do it): `odom -> base_link` (the odom pose) and
 `base_link -> foil_<id>` (translation: the pivot's lever x, -depth plus the PTO's relative
 heave; rotation: the foil pitch relative to the hull) at each odom sample. The recorder writes
 it into every bag (rosbags typestore, also where tf2_msgs is not installed); the navigation

@@ -375,7 +375,7 @@ EXTRA_TOPICS: tuple[ExtraTopic, ...] = (
 # the rates of the config's `navigation` section, so they stay out of build_topics.
 TF_MESSAGE = 'tf2_msgs/msg/TFMessage'
 ODOM_TOPIC, IMU_TOPIC, GPS_TOPIC = 'odom', 'imu/data', 'gps/fix'
-TF_TOPIC = '/tf'                      # absolute, as tf2 listens
+TF_TOPIC = 'tf'      # /tf in the root namespace, /NS/tf under --namespace (as Nav2's robots)
 NAVIGATION_NODE = 'navigation'
 ODOM_FRAME, BASE_FRAME = 'odom', 'base_link'
 

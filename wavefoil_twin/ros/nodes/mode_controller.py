@@ -10,6 +10,7 @@ node takes /control/rudder_angle instead.
 from std_msgs.msg import Float64, String
 
 from wavefoil_twin.core.signals import HELM
+from wavefoil_twin.core.control import validate_command
 from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.ros import qos
 from wavefoil_twin.ros.nodes.lockstep import LockstepNode
@@ -47,16 +48,16 @@ class ModeControllerNode(LockstepNode):
                                      qos.COMMAND)
 
     def _command(self, key: str, value) -> None:
-        self.take_command(lambda step: self._apply(key, value, step))
-
-    def _apply(self, key: str, value, step: int) -> None:
+        """Check a command now (a rejection is logged at once, the previous command stays in
+        force); apply it from the step the lockstep rule gives (LockstepNode.take_command)."""
         try:
-            self.stepper.command(**{key: value})
+            validate_command(**{key: value})
         except (TwinConfigError, TypeError, ValueError) as exc:
             self.rejected.append((key, value, str(exc)))
             self.get_logger().warning(f'rejected {key}={value!r}: {exc}; previous command kept')
             return
         self.accepted.append((key, value))
+        step = self.take_command(lambda _: self.stepper.command(**{key: value}))
         t_s = (step - 1) * self.core.dt_s
         self.get_logger().info(f'{key}={value!r} from step {step} (t={t_s:.3f} s)')
 

@@ -84,11 +84,12 @@ class RecorderNode(Node):
         self.bag_path = Path(path)
         self.names = {t: self.resolve_topic_name(t) for t, _, _ in bag_topics}
         self._tf = self._tf_builder(plan, all_steppers, exclude, set(self.lockstep_topics))
-        tf_topics = [] if self._tf is None else [BagTopic(TF_TOPIC, TF_MESSAGE, qos.LOCKSTEP)]
+        tf_name = self.resolve_topic_name(TF_TOPIC)
+        tf_topics = [] if self._tf is None else [BagTopic(tf_name, TF_MESSAGE, qos.LOCKSTEP)]
         self.writer = BagWriter(self.bag_path, [
             BagTopic(self.names[t], ty, qos.BY_NAME[q]) for t, ty, q in bag_topics] + tf_topics,
             chunk_bytes=CHUNK_BYTES).open()
-        self._write_tf = self.writer.canonical_writer(TF_TOPIC) if self._tf else None
+        self._write_tf = self.writer.canonical_writer(tf_name) if self._tf else None
         self.latest: dict[str, int] = {}
         self.progress = -1
         self._at_progress = len(self._progress_keys)   # keys whose latest == progress
@@ -106,7 +107,7 @@ class RecorderNode(Node):
     def _tf_builder(self, plan, steppers, exclude: set[str], recorded: set[str]):
         """/tf for the bag (ros/tf.py) when the run has navigation, /tf is not excluded and
         every topic it is made from is recorded."""
-        if plan is None or {'tf', TF_TOPIC} & exclude:
+        if plan is None or {'tf', '/tf', self.resolve_topic_name(TF_TOPIC)} & exclude:
             return None
         builder = TfBuilder(steppers, self.dt_ns, plan.periods['odom'])
         return builder if set(builder.topics) <= recorded else None
