@@ -5,11 +5,11 @@ import time
 
 import pytest
 import rclpy
+from geometry_msgs.msg import TwistStamped
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from geometry_msgs.msg import TwistStamped
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64, String
 

@@ -9,8 +9,8 @@ node takes /control/rudder_angle instead.
 """
 from std_msgs.msg import Float64, String
 
-from wavefoil_twin.core.signals import HELM
 from wavefoil_twin.core.control import validate_command
+from wavefoil_twin.core.signals import HELM
 from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.ros import qos
 from wavefoil_twin.ros.nodes.lockstep import LockstepNode
