@@ -191,20 +191,26 @@ HELM = ['rudder.x_m=-0.86', 'rudder.chord_m=0.15', 'rudder.span_m=0.3',
         'helm.acceptance_radius_m=1.0', 'helm.station_radius_m=1.5']
 
 
-def test_an_outside_autopilot_sails_to_a_goal(tmp_path):
+def test_an_outside_autopilot_sails_to_a_goal_the_same_way_twice(tmp_path):
     """goto(5, 1.5) at t = 0 (16.7 deg to port of the initial heading): the helm steers there;
-    FLEUR passes within 1 m of the goal, where on its initial heading it would pass 1.5 m off."""
-    result, _ = graph_with_outside_node(tmp_path, ['-c', GOAL_PILOT], HELM, 20.0, 'goal.log',
-                                        ['goal_pilot'])
-    log = (tmp_path / 'goal.log').read_text()
-    assert 'arrived at t=' in log, log
-    goals = [deserialize_message(d, PointStamped) for _, _, d in
-             iter_raw(tmp_path / 'bag', ['/control/goal'])]
-    assert [(g.point.x, g.point.y, g.header.frame_id) for g in goals] == [(5.0, 1.5, 'odom')]
-    ts = result['timeseries']
-    distance = np.hypot(ts['hull.east_m'] - 5.0, ts['hull.north_m'] - 1.5)
-    assert distance.min() < 1.0 and ts['hull.yaw_rad'][-1] > 0.2
-    assert ts['helm.outside_command'][-1] == 1.0
+    FLEUR passes within 1 m of the goal, where on its initial heading it would pass 1.5 m off.
+    In lockstep the two runs are the same to the bit."""
+    series = []
+    for i in range(2):
+        result, _ = graph_with_outside_node(tmp_path, ['-c', GOAL_PILOT], HELM, 20.0,
+                                            f'goal{i}.log', ['goal_pilot'], bag=f'bag{i}')
+        log = (tmp_path / f'goal{i}.log').read_text()
+        assert 'arrived at t=' in log, log
+        goals = [deserialize_message(d, PointStamped) for _, _, d in
+                 iter_raw(tmp_path / f'bag{i}', ['/control/goal'])]
+        assert [(g.point.x, g.point.y, g.header.frame_id) for g in goals] == [(5.0, 1.5, 'odom')]
+        ts = result['timeseries']
+        distance = np.hypot(ts['hull.east_m'] - 5.0, ts['hull.north_m'] - 1.5)
+        assert distance.min() < 1.0 and ts['hull.yaw_rad'][-1] > 0.2
+        assert ts['helm.outside_command'][-1] == 1.0
+        series.append(ts)
+    assert series[0].names == series[1].names
+    assert series[0].values.tobytes() == series[1].values.tobytes()
 
 
 NAV_PILOT = '''
