@@ -104,7 +104,7 @@ simulation:
 
 # Navigation sensors of the node graph (core/navigation.py; topics odom, imu/data, gps/fix and
 # /tf in bags). The engine does not run them. A rate must divide the step rate 1/dt; null takes
-# the nominal rate (odom 10, imu 50, gps 1 Hz) rounded down to a divisor of it.
+# the nominal rate (odom 10, imu 10, gps 1 Hz) rounded down to a divisor of it.
 navigation:
   enabled: true                    # false: no navigation node, no odom/imu/gps topics
   odom_rate_hz: null               # nav_msgs/Odometry on odom [Hz]

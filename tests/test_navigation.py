@@ -210,8 +210,8 @@ def test_a_rate_that_does_not_divide_the_step_rate_is_refused(rate):
 
 def test_defaults_at_the_shipped_steps():
     p = nav.navigation_params(load_config('config/fleur.yaml'))
-    assert nav.periods(p, 0.01) == {'odom': 10, 'imu': 2, 'gps': 100}
-    assert nav.periods(p, 0.05) == {'odom': 2, 'imu': 1, 'gps': 20}
+    assert nav.periods(p, 0.01) == {'odom': 10, 'imu': 10, 'gps': 100}
+    assert nav.periods(p, 0.05) == {'odom': 2, 'imu': 2, 'gps': 20}
     assert nav.MAX_FASTEST_PERIOD <= qos.LOCKSTEP_DEPTH // 2
 
 

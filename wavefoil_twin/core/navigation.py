@@ -41,7 +41,9 @@ from wavefoil_twin.errors import TwinConfigError
 
 SENSORS = ('odom', 'imu', 'gps')
 # the nominal rates [Hz] a rate left unset approaches from below (see period_steps)
-NOMINAL_RATE_HZ = {'odom': 10.0, 'imu': 50.0, 'gps': 1.0}
+# imu at 10 Hz by default: at 50 Hz a one-process graph runs at half the speed (each sample
+# is a message to encode, record and count); an autopilot that needs more sets imu_rate_hz
+NOMINAL_RATE_HZ = {'odom': 10.0, 'imu': 10.0, 'gps': 1.0}
 # the clock may run this many steps ahead of a navigation node that samples every k-th step
 # (it counts a sample as k steps done): at most half the lockstep topics' depth (ros/qos.py
 # LOCKSTEP_DEPTH), so no hull sample the node still needs falls out of its queue

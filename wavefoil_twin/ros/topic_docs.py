@@ -136,7 +136,7 @@ _NAV_HEAD = """## Navigation topics
 
 Published by the `navigation` node (ros/nodes/navigation.py; not a stepper, the engine does not
 run it) from the hull's topics of the same step, stamped t(n) in sim time, at the rates of the
-config's `navigation` section (a rate must divide the step rate; unset: odom 10, imu 50, gps 1
+config's `navigation` section (a rate must divide the step rate; unset: odom 10, imu 10, gps 1
 Hz rounded down to a divisor). Frames (REP-105): `odom` earth-fixed ENU at the start point,
 over ground; `base_link` the hull at its LCG, x forward, y to port, z up; `foil_<id>` at each
 foil pivot, pitched with the foil. The sim clock counts these topics in its barrier (a sample
