@@ -212,6 +212,8 @@ def test_defaults_at_the_shipped_steps():
     p = nav.navigation_params(load_config('config/fleur.yaml'))
     assert nav.periods(p, 0.01) == {'odom': 10, 'imu': 10, 'gps': 100}
     assert nav.periods(p, 0.05) == {'odom': 2, 'imu': 2, 'gps': 20}
+    # a short step: the unset IMU rate rises to 1/32 of the step rate (the clock's bound)
+    assert nav.periods(p, 0.001) == {'odom': 100, 'imu': 32, 'gps': 1000}
     assert nav.MAX_FASTEST_PERIOD <= qos.LOCKSTEP_DEPTH // 2
 
 

@@ -120,10 +120,14 @@ def periods(params: NavigationParams, dt_s: float) -> dict[str, int]:
     """{sensor: steps between its samples} for 'odom', 'imu' and 'gps'.
 
     The fastest sensor must sample at least every MAX_FASTEST_PERIOD steps: the graph's clock
-    learns from it that the navigation node keeps up (TwinConfigError otherwise).
+    learns from it that the navigation node keeps up. Rates left unset keep to that on short
+    steps (the IMU's, unset, samples every MAX_FASTEST_PERIOD steps at most); rates given that
+    break it are a TwinConfigError.
     """
     out = {s: period_steps(f'navigation.{s}_rate_hz', getattr(params, f'{s}_rate_hz'), dt_s,
                            NOMINAL_RATE_HZ[s]) for s in SENSORS}
+    if min(out.values()) > MAX_FASTEST_PERIOD and params.imu_rate_hz is None:
+        out['imu'] = MAX_FASTEST_PERIOD
     if min(out.values()) > MAX_FASTEST_PERIOD:
         low = 1.0 / (dt_s * MAX_FASTEST_PERIOD)
         raise TwinConfigError(f'navigation: the fastest of odom_rate_hz, imu_rate_hz, '
