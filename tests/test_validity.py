@@ -78,7 +78,7 @@ def test_the_tank_run_is_inside_the_range():
     assert v['outside'] == []
     assert v['froude_number']['value'] == pytest.approx(
         summary['mean_speed_m_s'] / math.sqrt(G * 2.27), rel=1e-3)
-    assert v['surf_riding']['note'] == 'no surf-riding in head seas'
+    assert v['surf_riding']['note'] == 'no surf-riding: the waves do not come from astern'
 
 
 def test_surf_riding_is_checked_in_following_seas_given_by_a_relative_heading():
@@ -88,4 +88,52 @@ def test_surf_riding_is_checked_in_following_seas_given_by_a_relative_heading():
     from wavefoil_twin.sim.runs import simulate
     _, s = simulate(load_config('fleur', ['waves.relative_heading_deg=20',
                                           'simulation.duration_s=12']))
-    assert s['validity']['surf_riding']['note'] != 'no surf-riding in head seas'
+    note = s['validity']['surf_riding']['note']
+    assert note != 'no surf-riding: the waves do not come from astern'
+
+
+def test_surging_names_the_mean_wave_force_and_the_speed_peaks():
+    v = validity.assess(
+        mean_speed_m_s=1.2, length_m=5.0, g_m_s2=G,
+        sea={'type': 'jonswap', 'significant_height_m': 1.0, 'peak_period_s': 5.0,
+             'heading': 'following'},
+        surge_force_amplitude_n=100.0, resistance_n=lambda u: 10.0 * u * u,
+        emerged_fractions={},
+        surging=validity.surging_figures([-2.0, 10.0], [15.0, 17.0], [1.0, 3.0], 5.0, G))
+    assert v['surging']['value'] == pytest.approx(4.0 / 16.0)
+    assert v['speed_peaks']['value'] == pytest.approx(0.5)    # 3 m/s > 0.4 sqrt(g 5 m)
+    assert v['speed_peaks']['peak_froude'] == pytest.approx(3.0 / math.sqrt(G * 5.0))
+    assert v['outside'] == [
+        'surging: the mean wave surge force 4.0 N is 25 % of the mean resistance 16.0 N '
+        '(limit 10 %; second-order, linear wave loads: zero mean at steady speed '
+        '(Spyrou 1996))',
+        'surge speed above Fn 0.4 50.0 % of the time (peak 3.00 m/s, Fn 0.43)']
+
+
+# the 5 m AutoNaut in a following JONSWAP sea, heading held (config/sweeps/sea_states_5m.yaml)
+SEA_5M = ['hull.horizontal_plane=held', 'waves.type=jonswap', 'waves.significant_height_m=1.0',
+          'waves.peak_period_s=5.0', 'waves.relative_heading_deg=0', 'waves.n_components=150',
+          'waves.seed=18', 'simulation.dt_s=0.02', 'simulation.duration_s=400',
+          'simulation.settle_s=100']
+
+
+def test_the_linear_wave_force_has_no_mean_at_steady_speed():
+    """Towed at constant speed the hull samples each component's first-order surge force at a
+    uniform phase rate: over 300 s its mean is only the window's residue of a force whose
+    spectrum lies at the encounter frequencies (3 % of the resistance here), well inside the
+    10 % limit the free-running hull exceeds below."""
+    _, s = simulate(load_config('autonaut', SEA_5M + ['hull.surge=towed',
+                                                      'hull.towed_speed_m_s=1.2']))
+    c = s['validity']['surging']
+    assert c['ok'] and c['value'] < 0.05
+    assert s['validity']['speed_peaks']['value'] == 0.0
+
+
+def test_free_surging_in_following_seas_leaves_the_range():
+    """Free in surge the light hull surges with the wave force and rides the fronts: the
+    force's mean becomes a noticeable part of the resistance, and the summary says so."""
+    _, s = simulate(load_config('autonaut', SEA_5M))
+    c = s['validity']['surging']
+    assert not c['ok'] and c['mean_wave_surge_force_n'] > 0.0
+    assert any(line.startswith('surging: the mean wave surge force')
+               for line in s['validity']['outside'])

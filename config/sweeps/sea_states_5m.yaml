@@ -87,6 +87,15 @@ metrics:
   - mean_added_resistance_n
   - foils.*.pitch_significant_amplitude_deg
   - foils.*.mean_thrust_n
+  - foils.*.near_surface_fraction
+  - validity.foil_emergence.*.value
+  # the hull's surging (sim/validity.py): |mean wave surge force| / mean resistance, and the
+  # time fraction above Fn 0.4
+  - validity.surging.value
+  - validity.surging.mean_wave_surge_force_n
+  - validity.speed_peaks.value
+  - validity.speed_peaks.peak_speed_m_s
+  - validity_outside
 plots:
   # the published band: the maker's quoted 1-3 knots (0.514-1.543 m/s; see the README, "At
   # sea scale", for the source)

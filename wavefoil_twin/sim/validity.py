@@ -21,6 +21,15 @@ checks a run failed, for summaries and mission reports.
   (Grim 1951; Spyrou 1996), and IMO MSC.1/Circ.1228 (2007, 4.2.1) warns above
   U = 1.8 sqrt(L) knots (L in m) in following and quartering seas. The thrust at c is left out,
   so the force check is the conservative one for a vessel that surfs on its foils as well.
+- Surging: the mean of the hull's wave surge force at most a tenth of its mean resistance. At
+  steady speed the first-order wave force has zero mean; a mean appears where the hull's own
+  surge excursion samples the force field (first-order force times first-order motion, the
+  onset of surf-riding: Spyrou 1996). That is second order in the wave amplitude, and the
+  model keeps it while leaving out the other second-order surge forces of the same order (the
+  second-order pressure, the moving waterline), so where it carries a noticeable part of the
+  resistance the mean speed rests on an incomplete second-order balance.
+- Speed peaks: the surge speed above Fn 0.4 at most 1 % of the time (the Froude number check
+  on the instantaneous speed, as the foil emergence check is on the instantaneous depth).
 """
 from __future__ import annotations
 
@@ -30,6 +39,8 @@ from typing import Callable, Mapping
 FROUDE_MAX = 0.4
 REGULAR_STEEPNESS_MAX = 1.0 / 7.0
 EMERGED_FRACTION_MAX = 0.01
+FAST_FRACTION_MAX = 0.01          # time fraction the surge speed may spend above FROUDE_MAX
+SURGING_SHARE_MAX = 0.1           # |mean wave surge force| / mean resistance
 STERNWAY_MAX_M_S = 0.05           # a settled mean speed astern beyond this leaves the range
 IMO_SURF_RIDING_KNOTS_PER_SQRT_M = 1.8
 KNOT_M_S = 1852.0 / 3600.0
@@ -73,7 +84,8 @@ def _check(value: float, limit: float, source: str) -> dict:
 
 def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: float,
            surge_force_amplitude_n: float, resistance_n: Callable[[float], float],
-           emerged_fractions: Mapping[str, float], heading: str | None = None) -> dict:
+           emerged_fractions: Mapping[str, float], heading: str | None = None,
+           surging: Mapping[str, float] | None = None) -> dict:
     """The validity checks of one run or leg.
 
     Parameters
@@ -95,13 +107,18 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
     heading : str or None
         'following' when the waves travel within 90 deg of the heading, else 'head'
         (``sim.model.sea_axis``); None: the sea's ``heading``.
+    surging : mapping or None
+        The settled window's ``mean_wave_surge_force_n`` [N], ``mean_resistance_n`` [N],
+        ``fast_fraction`` (time fraction above Fn 0.4) and ``peak_speed_m_s`` [m/s]
+        (``surging_figures``); None: no ``surging`` and ``speed_peaks`` checks.
 
     Returns
     -------
     dict
         ``froude_number``, ``wave_steepness``, ``foil_emergence`` (per foil), ``headway``
-        (the value is -U) and ``surf_riding`` checks, each with value, limit, ok and source;
-        ``outside``: one line per failed check.
+        (the value is -U), ``surf_riding``, and with ``surging`` the ``surging`` and
+        ``speed_peaks`` checks, each with value, limit, ok and source; ``outside``: one line
+        per failed check.
     """
     from wavefoil_twin.sim.metrics import froude_number
     U = mean_speed_m_s
@@ -122,6 +139,8 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
                                    heading or sea.get('heading', 'head'),
                                    surge_force_amplitude_n, resistance_n),
     }
+    if surging is not None:
+        out.update(_surging_checks(surging))
     outside = []
     if not out['froude_number']['ok']:
         outside.append(f'Froude number {fn:.2f} above {FROUDE_MAX} (strip theory)')
@@ -135,8 +154,46 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
             outside.append(f"foil {f} out of the water {100 * c['value']:.1f} % of the time")
     if out['surf_riding']['possible']:
         outside.append(out['surf_riding']['note'])
+    if 'surging' in out and not out['surging']['ok']:
+        c = out['surging']
+        outside.append(f"surging: the mean wave surge force {c['mean_wave_surge_force_n']:.1f} N"
+                       f" is {100 * c['value']:.0f} % of the mean resistance "
+                       f"{c['mean_resistance_n']:.1f} N (limit {100 * c['limit']:.0f} %; "
+                       f"second-order, {c['source']})")
+    if 'speed_peaks' in out and not out['speed_peaks']['ok']:
+        c = out['speed_peaks']
+        outside.append(f"surge speed above Fn {FROUDE_MAX} {100 * c['value']:.1f} % of the "
+                       f"time (peak {c['peak_speed_m_s']:.2f} m/s, Fn {c['peak_froude']:.2f})")
     out['outside'] = outside
     return out
+
+
+def surging_figures(force_n, resistance_n, speed_m_s, length_m: float,
+                    g_m_s2: float) -> dict:
+    """The ``surging`` input of ``assess`` from a settled window's samples.
+
+    ``force_n``, ``resistance_n`` and ``speed_m_s`` are the window's wave surge force [N],
+    resistance [N] and surge speed [m/s] (equal-length arrays, uniform samples).
+    """
+    import numpy as np
+    u = np.asarray(speed_m_s, dtype=float)
+    fast = FROUDE_MAX * math.sqrt(g_m_s2 * length_m)
+    return {'mean_wave_surge_force_n': float(np.mean(force_n)),
+            'mean_resistance_n': float(np.mean(resistance_n)),
+            'fast_fraction': float(np.mean(u > fast)), 'peak_speed_m_s': float(u.max()),
+            'peak_froude': float(u.max()) / math.sqrt(g_m_s2 * length_m)}
+
+
+def _surging_checks(f: Mapping[str, float]) -> dict:
+    r = f['mean_resistance_n']
+    share = abs(f['mean_wave_surge_force_n']) / r if r > 0.0 else math.nan
+    surging = _check(share, SURGING_SHARE_MAX,
+                     'linear wave loads: zero mean at steady speed (Spyrou 1996)')
+    surging.update(mean_wave_surge_force_n=f['mean_wave_surge_force_n'], mean_resistance_n=r)
+    peaks = _check(f['fast_fraction'], FAST_FRACTION_MAX,
+                   'strip theory, moderate speed (STF 1970), on the instantaneous speed')
+    peaks.update(peak_speed_m_s=f['peak_speed_m_s'], peak_froude=f['peak_froude'])
+    return {'surging': surging, 'speed_peaks': peaks}
 
 
 def surf_riding(speed_m_s: float, length_m: float, celerity_m_s: float, heading: str,
@@ -153,7 +210,7 @@ def surf_riding(speed_m_s: float, length_m: float, celerity_m_s: float, heading:
     following = heading == 'following'
     possible = bool(following and force >= r_c)
     if not following:
-        note = 'no surf-riding in head seas'
+        note = 'no surf-riding: the waves do not come from astern'
     elif possible:
         note = (f'surf-riding possible: wave surge force {force:.0f} N >= calm-water '
                 f'resistance {r_c:.0f} N at the celerity {celerity_m_s:.2f} m/s '
@@ -179,14 +236,18 @@ def assess_settled(ts, sel, summary: Mapping, hull, sea: Mapping) -> dict:
     from wavefoil_twin.core.signals import HULL
     from wavefoil_twin.sim.model import sea_axis
     force = ts[HULL.wave_surge_force_n][sel]
+    length = hull.p.resistance.length_m
+    surging = surging_figures(force, ts[HULL.resistance_n][sel],
+                              ts[HULL.surge_speed_m_s][sel], length, hull.p.g_m_s2) \
+        if force.size else None
     # a regular wave's surge force is a sine: its amplitude is sqrt(2) sigma; a spectrum's
     # significant amplitude 2 sigma
     sigmas = math.sqrt(2.0) if sea.get('type', 'regular') == 'regular' else 2.0
     return assess(
-        mean_speed_m_s=summary['mean_speed_m_s'], length_m=hull.p.resistance.length_m,
+        mean_speed_m_s=summary['mean_speed_m_s'], length_m=length,
         sea=sea, g_m_s2=hull.p.g_m_s2,
         surge_force_amplitude_n=sigmas * float(force.std()) if force.size > 1 else 0.0,
         resistance_n=hull.calm_water_resistance_n,
         emerged_fractions={f: m['emerged_fraction'] for f, m in summary['foils'].items()
                            if 'emerged_fraction' in m},
-        heading=sea_axis(sea, hull.p.initial_yaw_rad)[0])
+        heading=sea_axis(sea, hull.p.initial_yaw_rad)[0], surging=surging)

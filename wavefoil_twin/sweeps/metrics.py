@@ -46,6 +46,13 @@ def _relative_speed_drift(cfg: Mapping, summary: Mapping) -> float:
     return summary['speed_drift_m_s'] / mean if mean else math.nan
 
 
+def _validity_outside(cfg: Mapping, summary: Mapping) -> str | None:
+    """The run's validity lines (``sim.validity``: each check it failed, with its figure)
+    joined by '; ', '' inside every range, None for a model without a hull."""
+    v = summary.get('validity')
+    return None if v is None else '; '.join(v['outside'])
+
+
 def _total(group: str, metric: str) -> Callable[[Mapping, Mapping], float]:
     def total(cfg: Mapping, summary: Mapping) -> float:
         return float(sum(entry[metric] for entry in summary[group].values()))
@@ -56,6 +63,7 @@ def _total(group: str, metric: str) -> Callable[[Mapping, Mapping], float]:
 DERIVED_METRICS: dict[str, Callable[[Mapping, Mapping], float]] = {
     'wavelength_over_length': _wavelength_over_length,
     'relative_speed_drift': _relative_speed_drift,
+    'validity_outside': _validity_outside,
     'total_mean_power_w': _total('pto', 'mean_power_w'),
     'total_mean_thrust_n': _total('foils', 'mean_thrust_n'),
 }
