@@ -13,6 +13,7 @@ import pytest
 import yaml
 
 from wavefoil_twin.cli.main import main
+from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.sim.validity import irregular_steepness_limit
 from wavefoil_twin.sweeps.grid import expand_grid
 from wavefoil_twin.sweeps.plot import check_spec, figure, load_result
@@ -23,6 +24,14 @@ from wavefoil_twin.sweeps.spec import find_sweep, load_sweep
 # sea scale", names the source), in m/s.
 KNOT_M_S = 1852.0 / 3600.0
 AUTONAUT_SPEED_BAND_M_S = (1.0 * KNOT_M_S, 3.0 * KNOT_M_S)
+# Speed over ground a 5 m AutoNaut logged at sea, per significant-wave-height bin: NTNU's public
+# logs (GitHub akselheg/MasterThesis_AutoNaut, commit 475e91b, 2021: Mausund July 2020 and
+# Frohavet March 2021, 326 windows of 20 min, Hs from the hull's heave sensor, Tz 3-6 s, i.e.
+# Tp about 4-8 s, headings mixed). Per bin the p10-p90 of the windows' mean speed (0.21-0.79,
+# 0.33-0.76, 0.51-0.74, 0.50-0.84 m/s for Hs 0.25-0.75, 0.75-1.5, 1.5-2.0, 2.0-3.0 m),
+# widened by 0.1 m/s for the tidal current in a speed over ground (README, "At sea scale").
+MEASURED_BAND_M_S = {0.5: (0.10, 0.90), 1.0: (0.25, 0.90), 1.75: (0.40, 0.85),
+                     2.5: (0.40, 0.95)}
 
 HS_M = [0.25, 0.5]
 TP_S = 5.0
@@ -72,6 +81,21 @@ def test_shipped_grid_leaves_out_exactly_the_seas_beyond_breaking():
 def test_speed_plot_marks_the_published_band():
     speed = next(p for p in shipped()['plots'] if p['name'] == 'speed_vs_hs')
     assert speed['marks']['y'] == pytest.approx(AUTONAUT_SPEED_BAND_M_S, abs=5e-4)
+    bands = speed['bands']
+    assert dict(zip(bands['x'], zip(bands['low'], bands['high']))) == MEASURED_BAND_M_S
+
+
+@pytest.mark.parametrize('bands, words', [
+    ({'x': [1.0], 'low': [0.5]}, 'bands takes x, low, high'),
+    ({'x': [1.0, 2.0], 'low': [0.1], 'high': [0.9]}, 'equal-length'),
+    ({'x': [1.0], 'low': [0.9], 'high': [0.1]}, 'low <= high'),
+    ({'x': [1.0], 'low': ['a'], 'high': [0.9]}, 'lists of numbers'),
+    ({'x': [1.0], 'low': [0.1], 'high': [0.9], 'colour': 'red'}, 'got')])
+def test_a_bad_band_is_refused_with_its_form(bands, words):
+    data = {'waves.significant_height_m': [1.0], 'mean_speed_m_s': [0.5]}
+    spec = {'x': 'waves.significant_height_m', 'y': 'mean_speed_m_s', 'bands': bands}
+    with pytest.raises(TwinConfigError, match=words):
+        check_spec(spec, data, 'speed_vs_hs')
 
 
 @pytest.fixture(scope='module')
@@ -122,3 +146,10 @@ def test_speed_plot_has_a_panel_per_heading_and_a_line_per_tp(small_sweep):
         guides = sorted(ln.get_ydata()[0] for ln in ax.get_lines()
                         if ln.get_linestyle() == '--')
         assert guides == pytest.approx(AUTONAUT_SPEED_BAND_M_S, abs=5e-4)
+        # the measured band: one grey bar per Hs bin, from its low to its high speed
+        bars = [c for c in ax.collections if c.get_label() == 'logged at sea (Tp 4-8 s)']
+        assert len(bars) == 1
+        segments = sorted((seg[0][0], seg[0][1], seg[1][1]) for seg in bars[0].get_segments())
+        want = [(h, *MEASURED_BAND_M_S[h]) for h in sorted(MEASURED_BAND_M_S)]
+        assert [v for seg in segments for v in seg] == pytest.approx(
+            [v for seg in want for v in seg])

@@ -97,15 +97,20 @@ metrics:
   - validity.speed_peaks.peak_speed_m_s
   - validity_outside
 plots:
-  # the published band: the maker's quoted 1-3 knots (0.514-1.543 m/s; see the README, "At
-  # sea scale", for the source)
+  # dashed: the maker's quoted 1-3 knots (0.514-1.543 m/s), a sea-state-free envelope; grey
+  # bars: the speed over ground a 5 m AutoNaut logged at sea, per Hs bin (NTNU's public logs,
+  # Mausund 2020 and Frohavet 2021, 109 h in 20-min windows, Hs from the hull's heave, Tp
+  # about 4-8 s, headings mixed): p10-p90 widened by 0.1 m/s for current. The README ("At sea
+  # scale") names both sources; tests/test_sweep_sea_states.py holds the numbers.
   - name: speed_vs_hs
     title: AutoNaut 5 m in JONSWAP seas, mean speed vs significant wave height
     x: waves.significant_height_m
     y: mean_speed_m_s
     series: waves.peak_period_s
     facet: waves.relative_heading_deg
-    marks: {y: [0.514, 1.543], label: 'published band: 1-3 kn'}
+    marks: {y: [0.514, 1.543], label: 'maker: 1-3 kn'}
+    bands: {x: [0.5, 1.0, 1.75, 2.5], low: [0.10, 0.25, 0.40, 0.40],
+            high: [0.90, 0.90, 0.85, 0.95], label: 'logged at sea (Tp 4-8 s)'}
   - name: drift_vs_hs
     title: AutoNaut 5 m in JONSWAP seas, convergence (speed drift / mean speed)
     x: waves.significant_height_m

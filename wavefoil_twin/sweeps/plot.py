@@ -13,6 +13,8 @@ The sweep file's ``plots`` list says what to draw; every entry is one PNG::
         where: {waves.heading: head}         # optional: keep only these rows
         order: control.pto_damping_n_s_m     # optional: join the points in this order (x)
         marks: {x: [-0.98], y: [1.29], label: perpendiculars}   # optional: dashed guides
+        bands: {x: [0.5, 1.0], low: [0.1, 0.25], high: [0.9, 0.9], label: measured}
+                                             # optional (lines): a grey bar low-high at each x
       - kind: heatmap                        # 2-D sweeps (foil location, Fig. 5.5)
         x: foils.aft.x_m
         y: foils.fwd.x_m
@@ -45,12 +47,12 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from wavefoil_twin.errors import TwinConfigError
+from wavefoil_twin.errors import TwinConfigError, is_number
 from wavefoil_twin.files import atomic_path, check_output_dir
 from wavefoil_twin.files import label as file_label
 
 PLOT_KEYS = ('name', 'title', 'kind', 'x', 'y', 'z', 'series', 'facet', 'where', 'order', 'marks',
-             'note')
+             'bands', 'note')
 KINDS = ('lines', 'heatmap', 'polar')
 MAX_AUTO_PANELS = 6
 
@@ -178,11 +180,27 @@ def check_spec(spec: Mapping, data: Mapping[str, list], where: str) -> dict:
     if marks is not None and (not isinstance(marks, dict)
                               or set(marks) - {'x', 'y', 'label'}):
         raise TwinConfigError(f'{where}: marks takes x, y (values) and label, got {marks!r}')
+    _check_bands(spec.get('bands'), kind, where)
     for c in cols:
         if c is not None and c not in data:
             raise TwinConfigError(f'{where}: column {c!r} is not in the result; columns: '
                                   f'{sorted(data)}')
     return {'kind': kind, **spec}
+
+
+def _check_bands(bands: Any, kind: str, where: str) -> None:
+    """``bands``: x, low, high (equal-length lists of numbers, low <= high) and a label."""
+    if bands is None:
+        return
+    form = 'bands takes x, low, high (equal-length lists of numbers, low <= high) and label'
+    if kind != 'lines' or not isinstance(bands, dict) or set(bands) - {'x', 'low', 'high',
+                                                                       'label'}:
+        raise TwinConfigError(f'{where}: {form}, on a lines plot; got {bands!r}'[:300])
+    cols = [bands.get(k) for k in ('x', 'low', 'high')]
+    if not all(isinstance(c, list) and c and all(is_number(v) for v in c) for c in cols) \
+            or len({len(c) for c in cols}) != 1 \
+            or any(lo > hi for lo, hi in zip(cols[1], cols[2])):
+        raise TwinConfigError(f'{where}: {form}; got {bands!r}'[:300])
 
 
 def _as_list(v: Any) -> list:
@@ -279,6 +297,7 @@ def figure(spec: Mapping, data: Mapping[str, list], meta: Mapping):
         if fv is not None:
             ax.set_title(value_label(facet, fv), fontsize=10)
         if not polar:
+            _bands(ax, spec.get('bands'))
             _marks(ax, spec.get('marks'), legend=spec['kind'] == 'lines')
     for ax in list(axes.flat)[len(panels):]:
         ax.set_visible(False)
@@ -392,6 +411,13 @@ def _polar(ax, spec: Mapping, data: Mapping[str, list], sel: Sequence[int], y: s
     if (series and len(groups) > 1) or marks.get('label'):
         ax.legend(fontsize=8, loc='lower right', bbox_to_anchor=(1.1, -0.02),
                   title=axis_label(series).split(' [')[0] if series else None, title_fontsize=8)
+
+
+def _bands(ax, bands: Mapping | None) -> None:
+    """A grey bar from ``low`` to ``high`` at each ``x`` (e.g. a measured range per bin)."""
+    if bands:
+        ax.vlines(bands['x'], bands['low'], bands['high'], colors='0.6', lw=7, alpha=0.45,
+                  label=bands.get('label'), zorder=0)
 
 
 def _marks(ax, marks: Mapping | None, *, legend: bool) -> None:
