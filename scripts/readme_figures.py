@@ -8,6 +8,7 @@
     python scripts/readme_figures.py wave-resistance  # Michell R_W/R_SW; Table 6.1 with and without
     python scripts/readme_figures.py tank          # Table 6.1, restrained cases: compare trees
     python scripts/readme_figures.py sea-added-resistance  # 5 m head seas: eq. 3.55 against GB
+    python scripts/readme_figures.py surging       # 5 m following seas: free against towed
 
 Each section names its config overrides; the README cites the section beside every figure.
 """
@@ -194,9 +195,39 @@ def sea_added_resistance() -> None:
           + ', '.join(f'{lam}: {v:.2f}' for lam, v in sigma.items()))
 
 
+FOLLOWING_SEA = ('hull.horizontal_plane=held', 'waves.type=jonswap', 'waves.gamma=3.3',
+                 'waves.n_components=150', 'waves.seed=18', 'waves.relative_heading_deg=0',
+                 'waves.significant_height_m=1.75', 'waves.peak_period_s=5.0',
+                 'simulation.dt_s=0.02', 'simulation.duration_s=600', 'simulation.settle_s=200')
+
+
+def surging() -> None:
+    """config/autonaut.yaml in a following sea (Hs 1.75 m, Tp 5 s, heading held, 600 s,
+    settled from 200 s): free in surge, then towed at the free run's mean speed; the surge
+    balance of each (means over the settled window)."""
+    import numpy as np
+
+    from wavefoil_twin.core.signals import HULL, foil_signals
+    free = None
+    for label in ('free', 'towed'):
+        extra = [] if free is None else ['hull.surge=towed',
+                                         f"hull.towed_speed_m_s={free['mean_speed_m_s']:.3f}"]
+        ts, s = simulate(load_config('autonaut', [*FOLLOWING_SEA, *extra]))
+        free = free or s
+        sel = ts.t_s >= s['settle_s']
+        u = ts[HULL.surge_speed_m_s][sel]
+        thrust = sum(float(ts[foil_signals(f).force_x_n][sel].mean()) for f in s['foils'])
+        print(f"{label}: speed {u.mean():.3f} m/s (std {u.std():.2f}, {u.min():.2f} to "
+              f"{u.max():.2f}, above 3 m/s {100 * np.mean(u > 3.0):.0f} % of the time); "
+              f"mean wave surge force {ts[HULL.wave_surge_force_n][sel].mean():.1f} N, "
+              f"resistance {ts[HULL.resistance_n][sel].mean():.1f} N, foils' net force_x "
+              f"{thrust:.1f} N; surging {s['validity']['surging']['value']:.2f}")
+    print(free['validity']['surf_riding']['note'])
+
+
 SECTIONS = {'convergence': convergence, 'restrained': restrained, 'friction': friction,
             'hybrid': hybrid, 'mode-change': mode_change, 'wave-resistance': wave_resistance,
-            'tank': tank, 'sea-added-resistance': sea_added_resistance}
+            'tank': tank, 'sea-added-resistance': sea_added_resistance, 'surging': surging}
 
 
 def main(argv=None) -> int:
