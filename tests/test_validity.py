@@ -110,6 +110,21 @@ def test_surging_names_the_mean_wave_force_and_the_speed_peaks():
         'surge speed above Fn 0.4 50.0 % of the time (peak 3.00 m/s, Fn 0.43)']
 
 
+@pytest.mark.parametrize('mean_force_n, counted', [(0.9, False), (1.1, True)])
+def test_a_mean_wave_force_within_a_windows_residue_is_not_counted(mean_force_n, counted):
+    """Near a standstill the resistance is near zero and any share is large: the mean counts
+    only above 1 % of the force's significant amplitude (here 100 N)."""
+    v = validity.assess(
+        mean_speed_m_s=0.05, length_m=5.0, g_m_s2=G,
+        sea={'type': 'jonswap', 'significant_height_m': 0.25, 'peak_period_s': 10.0,
+             'heading': 'following'},
+        surge_force_amplitude_n=100.0, resistance_n=lambda u: 10.0 * u * u,
+        emerged_fractions={},
+        surging=validity.surging_figures([mean_force_n] * 2, [0.02] * 2, [0.05] * 2, 5.0, G))
+    assert v['surging']['value'] > 10.0          # the share alone would fail
+    assert v['surging']['ok'] is not counted
+
+
 # the 5 m AutoNaut in a following JONSWAP sea, heading held (config/sweeps/sea_states_5m.yaml)
 SEA_5M = ['hull.horizontal_plane=held', 'waves.type=jonswap', 'waves.significant_height_m=1.0',
           'waves.peak_period_s=5.0', 'waves.relative_heading_deg=0', 'waves.n_components=150',

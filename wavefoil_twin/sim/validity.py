@@ -27,7 +27,10 @@ checks a run failed, for summaries and mission reports.
   onset of surf-riding: Spyrou 1996). That is second order in the wave amplitude, and the
   model keeps it while leaving out the other second-order surge forces of the same order (the
   second-order pressure, the moving waterline), so where it carries a noticeable part of the
-  resistance the mean speed rests on an incomplete second-order balance.
+  resistance the mean speed rests on an incomplete second-order balance. A mean below 1 % of
+  the force's significant amplitude is not counted: that is the order of what a finite window
+  leaves of a zero-mean force (at most F T_e / (pi T) for a period T_e in a window T; the
+  surge speed's noise at a standstill would otherwise divide by a resistance near zero).
 - Speed peaks: the surge speed above Fn 0.4 at most 1 % of the time (the Froude number check
   on the instantaneous speed, as the foil emergence check is on the instantaneous depth).
 """
@@ -41,6 +44,7 @@ REGULAR_STEEPNESS_MAX = 1.0 / 7.0
 EMERGED_FRACTION_MAX = 0.01
 FAST_FRACTION_MAX = 0.01          # time fraction the surge speed may spend above FROUDE_MAX
 SURGING_SHARE_MAX = 0.1           # |mean wave surge force| / mean resistance
+SURGING_FORCE_FLOOR = 0.01        # ... counted above this fraction of its significant amplitude
 STERNWAY_MAX_M_S = 0.05           # a settled mean speed astern beyond this leaves the range
 IMO_SURF_RIDING_KNOTS_PER_SQRT_M = 1.8
 KNOT_M_S = 1852.0 / 3600.0
@@ -140,7 +144,7 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
                                    surge_force_amplitude_n, resistance_n),
     }
     if surging is not None:
-        out.update(_surging_checks(surging))
+        out.update(_surging_checks(surging, surge_force_amplitude_n))
     outside = []
     if not out['froude_number']['ok']:
         outside.append(f'Froude number {fn:.2f} above {FROUDE_MAX} (strip theory)')
@@ -184,12 +188,15 @@ def surging_figures(force_n, resistance_n, speed_m_s, length_m: float,
             'peak_froude': float(u.max()) / math.sqrt(g_m_s2 * length_m)}
 
 
-def _surging_checks(f: Mapping[str, float]) -> dict:
-    r = f['mean_resistance_n']
-    share = abs(f['mean_wave_surge_force_n']) / r if r > 0.0 else math.nan
+def _surging_checks(f: Mapping[str, float], surge_force_amplitude_n: float) -> dict:
+    r, mean = f['mean_resistance_n'], f['mean_wave_surge_force_n']
+    share = abs(mean) / r if r > 0.0 else math.nan
     surging = _check(share, SURGING_SHARE_MAX,
                      'linear wave loads: zero mean at steady speed (Spyrou 1996)')
-    surging.update(mean_wave_surge_force_n=f['mean_wave_surge_force_n'], mean_resistance_n=r)
+    if abs(mean) <= SURGING_FORCE_FLOOR * surge_force_amplitude_n:
+        surging['ok'] = True
+    surging.update(mean_wave_surge_force_n=mean, mean_resistance_n=r,
+                   force_floor_n=SURGING_FORCE_FLOOR * surge_force_amplitude_n)
     peaks = _check(f['fast_fraction'], FAST_FRACTION_MAX,
                    'strip theory, moderate speed (STF 1970), on the instantaneous speed')
     peaks.update(peak_speed_m_s=f['peak_speed_m_s'], peak_froude=f['peak_froude'])
