@@ -48,21 +48,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from wavefoil_twin.core import hull_kernel
+from wavefoil_twin.core import hold_kernel, hull_kernel
 from wavefoil_twin.core.environment import GRAVITY_M_S2, WATER_DENSITY_KG_M3
 from wavefoil_twin.core.frames import exact_cos_sin
 from wavefoil_twin.core.lifting_surface import rudder_angle_after
-from wavefoil_twin.core.resistance import (
-    ResistanceParams,
-    appendage_resistance_n,
-    calm_water_resistance_n,
-    joosen_added_resistance_n,
-    still_water_resistance_n,
-    wave_resistance_coefficient_kg_m,
-)
+from wavefoil_twin.core.resistance import ResistanceParams, calm_water_resistance_n
 from wavefoil_twin.core.signals import CONTROL, HULL, names_of
 from wavefoil_twin.core.stepper import rk4_step
-from wavefoil_twin.core.strip_theory import Excitation, Radiation, StripTheory
+from wavefoil_twin.core.strip_theory import Excitation, StripTheory
 from wavefoil_twin.core.theodorsen import TheodorsenTable
 from wavefoil_twin.core.wave_drift import mean_drift
 from wavefoil_twin.core.waves import SeaState, crossfade_weight
@@ -72,6 +65,7 @@ from wavefoil_twin.errors import TwinConfigError
 SURGE_MODES = ('free', 'locked', 'towed')
 EXCITATION_YAW_STEP_RAD = math.radians(1.0)
 _NO_STRUTS = np.empty((0, 9))
+_NO_VALUES = np.empty(0)
 # mean added resistance in following seas: none (thesis 3.2.4, after Journee 1976) or the
 # radiated-energy method (core/added_resistance.py)
 FOLLOWING_ADDED_RESISTANCE = ('none', 'gerritsma_beukelman')
@@ -156,14 +150,16 @@ class _Held:
     """Everything held over one macro step; the foil forces move along ``slope``."""
 
     minv: tuple[float, float, float, float]
-    rad: Radiation
     c: tuple[float, float, float, float]    # C33, C35, C53, C55 with the speed terms k
     b: tuple[float, float, float, float]    # B33, B35, B53, B55 (of ``rad``)
     fz: float
     my: float
     fx: float
     raw: float
-    phasors: tuple               # (P3, P5, P1, P2, P6) per component; P2, P6 None: no sway force
+    # (P3, P5, P1, P2, P6) per component, P3-P1 as the kernel's complex arrays (Python
+    # complex 1-tuples in a regular sea for ``_rhs``: ``_interpreted_phasors``); P2, P6 None:
+    # no sway force
+    phasors: tuple
     regular: bool = field(default=True)
     c_res: float = 0.0          # R_SW + R_W + R_APP = c_res U |U|, held at the step's speed
     fade: tuple | None = None          # crossfade: (t0, duration, old sea, old phasors)
@@ -179,11 +175,8 @@ class _Held:
     forced: bool = False        # rudder, drift, lateral flow or wind on the horizontal plane
     t0: float = 0.0                    # start of the step
     slope: tuple[float, float, float] = (0.0, 0.0, 0.0)    # d(fz, my, fx)/dt [N/s, N m/s, N/s]
-    # free foils, the strut force solved with the hull: each a _Strut's fields as a plain tuple
-    # (the RK4 stages unpack them, which CPython does in one step only for an exact tuple)
-    struts: tuple[tuple[float, ...], ...] = ()
-    # the same for the kernel (core/hull_kernel.py): the step's constants packed as its ``held``
-    # and the struts as an (n, 9) array
+    # for the kernel (core/hull_kernel.py): the step's constants packed as its ``held``, and
+    # the free foils' struts (the strut force solved with the hull), a _Strut's fields per row
     packed: tuple[float, ...] = ()
     strut_array: np.ndarray | None = None
 
@@ -209,7 +202,9 @@ class HullStepper:
 
     The RK4 substeps run in the compiled kernel core/hull_kernel.py while the horizontal plane
     is at rest (``_plane_at_rest``), else in ``_rhs``, which shares the kernel's strut and
-    heave-pitch functions.
+    heave-pitch functions. The per-step hold (``_hold``: strip-theory coefficients, phasors,
+    resistance, added resistance, the foils' sums and struts) is the compiled kernel
+    core/hold_kernel.py, its tables packed once here (``_hold_tables``).
     """
 
     name = 'hull'
@@ -232,9 +227,8 @@ class HullStepper:
                                    ('force_x_n', 'force_z_n', 'moment_y_nm', 'inertia_z_kg',
                                     'strut_stiffness_n_m', 'strut_damping_n_s_m',
                                     'heave_rate_m_s', 'relative_heave_accel_m_s2'))
-        # per foil, its eight inputs in the order above (one C call per foil and step)
-        self._pick_foil = tuple(operator.itemgetter(*self.input_signals[8 * i:8 * i + 8])
-                                for i in range(len(self.foil_ids)))
+        # every foil's eight inputs in the order above, in one C call per step
+        self._pick_foils = operator.itemgetter(*self.input_signals) if self.foil_ids else None
         self._rudder = getattr(getattr(maneuvering, 'params', None), 'rudder', None)
         if self._rudder is not None:
             self.input_signals += (CONTROL.rudder_angle_rad,)
@@ -243,7 +237,7 @@ class HullStepper:
             hull_kernel.load()
         self._surge_free = params.surge == 'free'
         self._accel = (0.0, 0.0)            # heave and pitch accelerations at the step start
-        self._theodorsen = TheodorsenTable()
+        self._hold_tables()
         u0 = params.towed_speed_m_s if params.surge == 'towed' else (
             0.0 if params.surge == 'locked' else params.initial_speed_m_s)
         # floats: the compiled step takes the state as a float64 tuple (a YAML 0 is an int)
@@ -258,7 +252,7 @@ class HullStepper:
         self._wind_m_s = params.wind_m_s
         self._build_excitation(sea)
         # (t, (fz, my, fx), which foils are locked) of the previous step's foil inputs
-        self._previous: tuple[float, tuple[float, float, float], tuple[bool, ...]] | None = None
+        self._previous: tuple[float, tuple[float, float, float], int] | None = None
         self._fade: tuple | None = None     # (old sea, old excitation, t0, duration)
         self._t_hold = 0.0                  # start time of the step being held
 
@@ -289,6 +283,8 @@ class HullStepper:
         self._peak_rate = (float(sea.wavenumbers_rad_m[self._peak]) * float(cb),
                            sea.sign * float(sea.omegas_rad_s[self._peak]))
         self._cos_mu = sea.sign * float(cb)
+        self._hold_consts = self._kernel_consts(self.excitation)
+        self._phasor_out = np.empty((3, sea.amplitudes_m.size), complex)
         # mean lateral drift (core/wave_drift.py): the direction of travel of each component
         # relative to the heading, mu = a - yaw (+ pi for s = -1)
         travel = sea.axes_rad - yaw + (0.0 if sea.sign > 0 else math.pi)
@@ -350,79 +346,75 @@ class HullStepper:
         kx, som = self._peak_rate
         return abs(kx * speed_m_s - som)
 
-    def _foil_lift_damping(self, omega_e: float, speed_m_s: float) -> list[tuple[float, float]]:
-        """(x, F_L/U) per foil: pi rho |C| U c s AR/(AR+2), the foil term of eq. 3.55."""
-        out = []
-        U = abs(speed_m_s)
-        for f in self.p.foils:
-            if U <= 1e-6:
-                out.append((f.x_m, 0.0))
-                continue
-            F, G = self._theodorsen(omega_e * f.chord_m / (2.0 * U))
-            ar = f.span_m / f.chord_m
-            out.append((f.x_m, math.pi * self.p.rho_kg_m3 * math.hypot(F, G) * U * f.chord_m
-                        * f.span_m * ar / (ar + 2.0)))
-        return out
+    def _hold_tables(self) -> None:
+        """The hold kernel's tables (core/hold_kernel.py): the foils' levers, Theodorsen's
+        C(k), the wave resistance table, and a scratch row per foil for the struts."""
+        p = self.p
+        self._levers = np.array([[f.x_m, f.depth_m, f.chord_m, f.span_m] for f in p.foils],
+                                dtype=float).reshape(-1, 4)
+        theodorsen = TheodorsenTable()
+        self._theodorsen_consts = (theodorsen._lk[0], theodorsen._h, len(theodorsen._lk))
+        self._theodorsen = np.array([theodorsen._lk, theodorsen._f, theodorsen._g])
+        table = p.resistance.wave_table
+        self._wave = np.zeros((max(len(table.tau) if table else 0, 1), 6))
+        self._wave_consts = (0, 1.0, math.inf)
+        if table is not None and table.tau:
+            self._wave[:, 0], self._wave[:, 1] = table.tau, table.coefficients_kg_m
+            self._wave[:len(table._cubics), 2:] = table._cubics
+            self._wave_consts = (len(table.tau), table.gl, table.u_min)
+        self._strut_buf = np.empty((len(p.foils), 9))
+
+    def _kernel_consts(self, excitation: Excitation) -> np.ndarray:
+        """hold_kernel's ``consts`` for ``excitation`` (its grid and sea sign) and this hull."""
+        p, r, k = self.p, self.p.resistance, hold_kernel
+        consts = excitation.kernel_consts.copy()
+        tc = r.strut_thickness_m / r.strut_chord_m
+        c33, c35, c55 = self.c
+        for i, v in ((k.MASS, p.mass_kg), (k.INERTIA, p.pitch_inertia_kg_m2),
+                     (k.RHO, p.rho_kg_m3), (k.G, p.g_m_s2), (k.PEAK_KX, self._peak_rate[0]),
+                     (k.PEAK_SOM, self._peak_rate[1]),
+                     (k.FOIL_TERMS, float(p.added_resistance_foil_terms)),
+                     (k.R_HALF_RHO_S, 0.5 * r.rho_kg_m3 * r.wetted_surface_m2),
+                     (k.R_FORM, 1.0 + r.form_factor), (k.R_LENGTH, r.length_m),
+                     (k.R_NU, r.kinematic_viscosity_m2_s), (k.R_CHORD, r.strut_chord_m),
+                     (k.R_APP_SHAPE, 1.0 + 2.0 * tc + 60.0 * tc ** 4),
+                     (k.R_HALF_RHO, 0.5 * r.rho_kg_m3),
+                     (k.R_AREA, r.strut_count * r.strut_chord_m * r.strut_submerged_span_m),
+                     (k.C33, c33), (k.C35, c35), (k.C55, c55)):
+            consts[i] = v
+        consts[k.TH_LK0], consts[k.TH_H], consts[k.TH_N] = self._theodorsen_consts
+        consts[k.W_N], consts[k.W_GL], consts[k.W_UMIN] = self._wave_consts
+        return consts
 
     def _hold(self, inputs) -> _Held:
-        p = self.p
+        """What the step holds (``_Held``): the compiled part is core/hold_kernel.hold."""
         U = self.y[1]
-        we = self._omega_e(U)
-        rad = self.strip.radiation(we, U)
-        m_tot, mx, mxx, fz, my, fx = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-        struts = []
-        locked = []
-        for f, pick in zip(p.foils, self._pick_foil):
-            values = pick(inputs)
-            force_x, force_z, moment_y, m = values[:4]
-            locked.append(m > 0.0)
-            m_tot += m
-            mx += m * f.x_m
-            mxx += m * f.x_m * f.x_m
-            my += moment_y
-            fx += force_x
-            if m > 0.0:
-                fz += force_z
-                continue
-            strut = self._strut(f, force_z, values)
-            struts.append(tuple(strut))
-            # the strut's own moment is recomputed with the hull's motion inside the step
-            my += strut.force_n * _lever_x(f.x_m, f.depth_m, math.sin(self.y[4]),
-                                      math.cos(self.y[4]))
-        m11 = p.mass_kg + rad.a33 + m_tot
-        m12 = rad.a35 - mx
-        m21 = rad.a53 - mx
-        m22 = p.pitch_inertia_kg_m2 + rad.a55 + mxx
-        det = m11 * m22 - m12 * m21
-        # plain floats (the same doubles) for the RK4 stages and every signal downstream
-        minv = (float(m22 / det), float(-m12 / det), float(-m21 / det), float(m11 / det))
-        phasors = self._phasors(self.excitation, U)
-        if self._following_raw is not None and self._cos_mu * self.sea.sign > 0.0:
+        sea, exc = self.sea, self.excitation
+        table = self._following_raw is not None and self._cos_mu * sea.sign > 0.0
+        # eq. 3.55 is Gerritsma-Beukelman's radiated energy times k / omega_e for head seas; in
+        # oblique seas the wave number along the course is k cos(mu) (Salvesen 1978), so the
+        # resistance takes -cos(mu): 1 in head seas, 0 abeam
+        joosen = -self._cos_mu if not table and self._cos_mu < 0.0 else 0.0
+        values = np.array(self._pick_foils(inputs), dtype=float) if self._pick_foils else \
+            _NO_VALUES
+        out = self._phasor_out
+        minv, stiffness, damping, (fz, my, fx), raw, c_res, mask, n, clamped = hold_kernel.hold(
+            self._hold_consts, self.strip.kernel_rows, self._theodorsen, self._levers,
+            self._wave, exc.kernel_diff, exc.kernel_comp, exc.kernel_edge, tuple(self.y),
+            self._accel, values, joosen, out, self._strut_buf)
+        self.strip.clamped_count += clamped
+        if table:
             # the sea's tabulated mean force at the mean speed (on the heading it was built
             # for), along the course: |cos(mu)| of the sea's travel to the heading
-            raw = (self._following_raw.at(U, self._t_hold) * self.sea.ramp(self._t_hold) ** 2
+            raw = (self._following_raw.at(U, self._t_hold) * sea.ramp(self._t_hold) ** 2
                    * abs(self._cos_mu))
-        elif self._cos_mu < 0.0:
-            # eq. 3.55 is Gerritsma-Beukelman's radiated energy times k / omega_e for head
-            # seas; in oblique seas the wave number along the course is k cos(mu) (Salvesen
-            # 1978), so the resistance takes -cos(mu): 1 in head seas, 0 abeam
-            raw = self._added_resistance(we, U, rad) * -self._cos_mu
-        else:
-            raw = 0.0
-        # C_F varies as 1/log^2(Re): holding it over one step changes R by far below 1e-6
-        Uc = U if abs(U) > 1e-3 else 1e-3
-        c_res = float((still_water_resistance_n(Uc, p.resistance)
-                       + appendage_resistance_n(Uc, p.resistance)) / (Uc * abs(Uc))
-                      + wave_resistance_coefficient_kg_m(U, p.resistance))
-        slope = self._force_slope(fz, my, fx, tuple(locked))
-        c33, c35, c55 = self.c
-        stiffness = (float(c33 + rad.k33), float(c35 + rad.k35), float(c35 + rad.k53),
-                     float(c55 + rad.k55))
-        damping = (float(rad.b33), float(rad.b35), float(rad.b53), float(rad.b55))
-        held = _Held(minv, rad, stiffness, damping, fz, my, fx, float(raw), phasors,
-                     self.sea.is_regular, c_res, t0=self._t_hold, slope=slope,
-                     struts=tuple(struts), plane=self._plane, delta=self.delta,
-                     yaw_cs=self._yaw_cs())
+        slope = self._force_slope(fz, my, fx, mask)
+        p2 = p6 = None
+        if exc.lateral:
+            p2, p6 = exc.lateral_phasors()
+        held = _Held(minv, stiffness, damping, fz, my, fx, float(raw), (out[0], out[1], out[2],
+                     p2, p6), sea.is_regular, c_res, t0=self._t_hold, slope=slope,
+                     plane=self._plane, delta=self.delta, yaw_cs=self._yaw_cs())
         if self._plane is not None:
             if self._drift[0] != 0.0 or self._drift[1] != 0.0:
                 held.drift = self._held_drift()
@@ -442,8 +434,16 @@ class HullStepper:
                 held.fade = (t0, duration, old_sea, self._phasors(old_excitation, U))
         held.packed = (*minv, *stiffness, *damping, fz, my, fx, held.raw, c_res, self._t_hold,
                        *slope, *held.yaw_cs, self.p.surge_mass_kg, float(self._surge_free))
-        held.strut_array = np.array(struts) if struts else _NO_STRUTS
+        held.strut_array = self._strut_buf[:n]
         return held
+
+    @staticmethod
+    def _interpreted_phasors(held: _Held) -> None:
+        """The regular sea's phasors as Python complex for ``_rhs`` (numpy scalars would
+        slow every RK4 stage)."""
+        if held.regular:
+            p3, p5, p1, p2, p6 = held.phasors
+            held.phasors = ((complex(p3[0]),), (complex(p5[0]),), (complex(p1[0]),), p2, p6)
 
     def _surface_flow(self) -> tuple[tuple[float, float], ...] | None:
         """The lateral orbital velocity (+ port) and its rate at the struts and the rudder,
@@ -504,29 +504,12 @@ class HullStepper:
                              froude_krylov_exponent=self.p.froude_krylov_exponent)
             self._fade = (old_sea, old, t0, duration)
 
-    def _strut(self, f: FoilLever, force_z: float, values: tuple[float, ...]) -> _Strut:
-        """What the hull needs to solve a free foil's strut force with its own motion.
-
-        The strut force k h_e + c h_e' (spring, PTO and friction, and the lock's engaging
-        spring-damper) is F0 at the step start; inside the step h_e changes by the foil's
-        motion, extrapolated from its absolute heave rate v_a and acceleration a_a, minus the
-        hull's own motion at the pivot, which the hull integrates implicitly. ``values`` are the
-        foil's inputs in ``input_signals`` order.
-        """
-        k, c, v_a, a_rel = values[4:]
-        _, _, h, hd, q, qd = self.y[:6]
-        hdd, qdd = self._accel
-        x, d = f.x_m, f.depth_m
-        sq, cq = math.sin(q), math.cos(q)
-        z_p, z_pd = _pivot_heave(x, d, h, hd, qd, sq, cq)
-        z_pdd = hdd - x * (cq * qdd - sq * qd * qd) + d * (sq * qdd + cq * qd * qd)
-        return _Strut(x, d, k, c, force_z, v_a, z_pdd + a_rel, z_p, z_pd)
-
     def _force_slope(self, fz: float, my: float, fx: float,
-                     locked: tuple[bool, ...]) -> tuple[float, float, float]:
+                     locked: int) -> tuple[float, float, float]:
         """Rates of the foil force sums from this step's and the last step's inputs; zero at
         the start and when a foil's heave locked or freed (a locked foil's force_z leaves its
-        inertia to the mass matrix, a free one's is the whole strut force)."""
+        inertia to the mass matrix, a free one's is the whole strut force); ``locked``: the
+        locked foils' bit mask."""
         t, previous = self._t_hold, self._previous
         self._previous = (t, (fz, my, fx), locked)
         if previous is None or previous[2] != locked or not t > previous[0]:
@@ -534,19 +517,6 @@ class HullStepper:
         dt = t - previous[0]
         (fz0, my0, fx0) = previous[1]
         return ((fz - fz0) / dt, (my - my0) / dt, (fx - fx0) / dt)
-
-    def _added_resistance(self, we: float, U: float, rad: Radiation) -> float:
-        """Joosen (eq. 3.55) with harmonic amplitudes from the state: |x|^2 = x^2 + (x'/we)^2."""
-        _, _, h, hd, q, qd = self.y[:6]
-        b33, b35, b55 = rad.b33, rad.b35, rad.b55
-        if self.p.added_resistance_foil_terms:
-            for x, c in self._foil_lift_damping(we, U):
-                b33 += c
-                b35 -= c * x
-                b55 += c * x * x
-        return joosen_added_resistance_n(we, self.p.g_m_s2, b33, b35, b55,
-                                         h * h + (hd / we) ** 2, q * q + (qd / we) ** 2,
-                                         h * q + hd * qd / (we * we))
 
     def _wave_forces(self, held: _Held, x: float, y: float, t: float) -> tuple[float, ...]:
         forces = self._sea_forces(self.sea, held.regular, held.phasors, x, y, t)
@@ -587,7 +557,7 @@ class HullStepper:
         tau = t - held.t0
         dfz, dmy, dfx = held.slope
         fz, my = held.fz + dfz * tau, held.my + dmy * tau
-        if held.struts:
+        if held.strut_array.shape[0]:
             fz, my = hull_kernel.strut_loads(held.strut_array, tau, h, hd, qd, math.sin(q),
                                              math.cos(q), fz, my)
         h_acc, q_acc = hull_kernel.vertical_accelerations(held.packed, f3, f5, fz, my, h, hd, q,
@@ -672,6 +642,7 @@ class HullStepper:
                 held.strut_array, tuple(y), t_s, h, self.substeps, t1)
             y = list(y)
         else:
+            self._interpreted_phasors(held)
             rhs = partial(self._rhs, held)
             for i in range(self.substeps):
                 y = rk4_step(rhs, t_s + i * h, y, h)
@@ -680,7 +651,7 @@ class HullStepper:
         self.y = y
         self._accel = (d[3], d[5])
         U = y[1]
-        res = float(calm_water_resistance_n(U, self.p.resistance) + held.raw)
+        res = hold_kernel.calm_water_resistance(self._hold_consts, self._wave, U) + held.raw
         return self._outputs(t1, (d[1], d[3], d[5], d[7], d[9]), (res, held.raw, f1))
 
     def _plane_at_rest(self, held: _Held) -> bool:

@@ -6,6 +6,10 @@ as in REP-103 and STF), so a hull point at xi rises by eta3 - xi eta5. The secti
 a3 and damping b3 come from Lewis sections (``sections.py``), tabulated once on a frequency grid;
 everything the time domain needs at an encounter frequency is a weighted sum of those, so the
 sums are tabulated too and the stepper only interpolates one short row per step.
+
+The per-step interpolation and the excitation phasors are compiled (core/hold_kernel.py, the
+hull's per-step hold); ``StripTheory.radiation`` and ``Excitation.phasors`` call the same
+functions.
 """
 from __future__ import annotations
 
@@ -15,6 +19,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from wavefoil_twin.core import hold_kernel
 from wavefoil_twin.core.frames import exact_cos_sin
 from wavefoil_twin.core.hull_geometry import HullStations
 from wavefoil_twin.core.maneuvering import sway_added_mass_per_length
@@ -82,13 +87,19 @@ class StripTheory:
         moments = np.stack([w, w * xi, w * xi ** 2])  # (3, n_stations)
         self.xi_transom = float(xi[0])
         self._radiation = np.hstack([a3 @ moments.T, b3 @ moments.T, a3[:, :1], b3[:, :1]])
-        self._radiation_rows = self._radiation.tolist()  # per-step interpolation on floats
-        self._grid = self.omega_grid.tolist()
+        self._radiation_rows = self._radiation.tolist()
         self._log_grid = np.log(self.omega_grid)
-        # the grid's first log and spacing as Python floats: the per-step interpolation then
-        # stays in float arithmetic (the same doubles, without numpy scalars downstream)
-        self._log_grid_floats = (float(self._log_grid[0]),
-                                 float(self._log_grid[1] - self._log_grid[0]))
+        # the compiled interpolation's constants (hold_kernel's consts: the grid and the
+        # transom's position; the hull fills in the rest)
+        self.kernel_consts = np.zeros(hold_kernel.N_CONSTS)
+        k = self.kernel_consts
+        k[hold_kernel.LG0] = self._log_grid[0]
+        k[hold_kernel.DLG] = self._log_grid[1] - self._log_grid[0]
+        k[hold_kernel.LO], k[hold_kernel.HI] = self.omega_grid[0], self.omega_grid[-1]
+        k[hold_kernel.N_GRID] = n_frequencies
+        k[hold_kernel.XI_A] = self.xi_transom
+        k[hold_kernel.TWO] = 2.0
+        self.kernel_rows = np.ascontiguousarray(self._radiation)
         self.clamped_count = 0
 
     @functools.cached_property
@@ -110,61 +121,20 @@ class StripTheory:
                 f'{key}: {omega_rad_s / (2 * math.pi)!r} Hz is outside the hull coefficient '
                 f'table, allowed {lo / (2 * math.pi):.3f} to {hi / (2 * math.pi):.3f} Hz')
 
-    def _row_index(self, omega_e: float) -> tuple[int, float]:
-        lo, hi = self._grid[0], self._grid[-1]
-        if not lo <= omega_e <= hi:
-            self.clamped_count += 1
-            omega_e = min(max(omega_e, lo), hi)
-        lg0, dlg = self._log_grid_floats
-        x = (math.log(omega_e) - lg0) / dlg
-        i = min(int(x), len(self._grid) - 2)
-        return i, x - i
-
     def radiation(self, omega_e: float, speed_m_s: float) -> Radiation:
-        """Global coefficients at encounter frequency omega_e [rad/s] and speed U [m/s]."""
-        i, f = self._row_index(omega_e)
-        g = 1.0 - f
-        r = [a * g + b * f for a, b in zip(self._radiation_rows[i], self._radiation_rows[i + 1])]
-        return radiation_from_sums(r, min(max(omega_e, self._grid[0]), self._grid[-1]),
-                                   speed_m_s, self.xi_transom)
+        """Global coefficients at encounter frequency omega_e [rad/s] and speed U [m/s]
+        (``hold_kernel.radiation``: eq. 3.4-3.13 on the interpolated sums)."""
+        r, clamped = hold_kernel.radiation(self.kernel_consts, self.kernel_rows, float(omega_e),
+                                           float(speed_m_s))
+        self.clamped_count += clamped
+        return Radiation(*r)
 
     def sectional_at(self, omega_e: float) -> tuple[np.ndarray, np.ndarray]:
         """Sectional a3 [kg/m], b3 [kg/(m s)] of every station at omega_e (interpolated)."""
-        i, f = self._row_index(omega_e)
+        i, f, clamped = hold_kernel.row_position(self.kernel_consts, float(omega_e))
+        self.clamped_count += clamped
         return (self.a3[i] * (1 - f) + self.a3[i + 1] * f,
                 self.b3[i] * (1 - f) + self.b3[i + 1] * f)
-
-
-def radiation_from_sums(r, omega_e: float, U: float, xi_a: float) -> Radiation:
-    """Eq. 3.4-3.13 from the integrals r = [A0, A1, A2, B0, B1, B2, a3A, b3A]."""
-    A0, A1, A2, B0, B1, B2, aA, bA = r
-    we2 = omega_e * omega_e
-    # eq. 3.5-3.9's U/omega_e^2 parts, times -omega_e^2, are the k (restoring) terms
-    return Radiation(
-        a33=A0, a35=-A1, a53=-A1, a55=A2,                                      # eq. 3.5-3.9
-        b33=B0 + U * aA,                                                        # eq. 3.10
-        b35=-B1 + U * A0 - U * xi_a * aA - U * U / we2 * bA,                    # eq. 3.11
-        b53=-B1 - U * A0 - U * xi_a * aA,                                       # eq. 3.12
-        b55=B2 + U * U / we2 * B0 + U * xi_a ** 2 * aA + U * U / we2 * xi_a * bA,  # eq. 3.13
-        k33=U * bA,                                                             # eq. 3.5
-        k35=U * B0 - U * xi_a * bA + U * U * aA,                                # eq. 3.7
-        k53=-U * B0 - U * xi_a * bA,                                            # eq. 3.8
-        k55=-U * U * A0 + U * xi_a ** 2 * bA - U * U * xi_a * aA,               # eq. 3.9
-    )
-
-
-def _numpy_quotient(a: float, b: complex) -> complex:
-    """a / b for a real ``a`` and a complex ``b`` with numpy's complex128 algorithm (Smith's,
-    times the reciprocal of the scaled denominator), the array form's quotient bit for bit;
-    CPython's complex division divides instead and differs in the last bit."""
-    br, bi = b.real, b.imag
-    if abs(br) >= abs(bi):
-        rat = bi / br
-        scl = 1.0 / (br + bi * rat)
-        return complex((a + 0.0 * rat) * scl, (0.0 - a * rat) * scl)
-    rat = br / bi
-    scl = 1.0 / (bi + br * rat)
-    return complex((a * rat + 0.0) * scl, (0.0 * rat - a) * scl)
 
 
 class Excitation:
@@ -228,69 +198,28 @@ class Excitation:
         else:
             self.fk2 = self.fk6 = np.zeros(kk.size, complex)
         self.amplitudes = sea.amplitudes_m
-        if sea.is_regular:
-            # the one-component case runs every step: plain Python scalars beat numpy here
-            self._rows = [tuple(complex(v) for v in r) for r in self._diff[0]]
-            self._a3A = strip.a3[:, 0].tolist()
-            self._log_grid_floats = strip._log_grid_floats
-            self._b3A = strip.b3[:, 0].tolist()
-            self._reg = (float(self.kx[0]), float(sea.omegas_rad_s[0]),
-                         float(sea.amplitudes_m[0]), complex(self.fk3[0]), complex(self.fk5[0]),
-                         complex(self.fk1[0]), complex(self.e_transom[0]))
+        # the compiled phasors' arrays (hold_kernel.phasors): the diffraction sums, per
+        # component (k_x, omega, amplitude, FK3, FK5, FK1, transom e), the transom's a3, b3
+        self.kernel_consts = strip.kernel_consts.copy()
+        self.kernel_consts[hold_kernel.SIGN] = sea.sign
+        self.kernel_diff = np.ascontiguousarray(self._diff)
+        self.kernel_comp = np.ascontiguousarray(np.stack(
+            [self.kx, sea.omegas_rad_s, self.amplitudes, self.fk3, self.fk5, self.fk1,
+             self.e_transom], axis=1).astype(complex))
+        self.kernel_edge = np.ascontiguousarray(np.stack([strip.a3[:, 0], strip.b3[:, 0]]))
+        self._regular = sea.is_regular
 
     def lateral_phasors(self) -> tuple[np.ndarray, np.ndarray]:
         """(P2 [N], P6 [N m]) per component: sway force and yaw moment (Froude-Krylov)."""
         return self.amplitudes * self.fk2, self.amplitudes * self.fk6
 
-    def phasors(self, speed_m_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(P3 [N], P5 [N m], P1 [N]) per component at forward speed U [m/s] (eq. 3.17-3.18)."""
-        sea, strip = self.sea, self.strip
-        if sea.is_regular:
-            return self._phasors_regular(speed_m_s)
-        rate = self.kx * speed_m_s - sea.sign * sea.omegas_rad_s            # signed psi'
-        omega_e = np.clip(np.abs(rate), strip.omega_grid[0], strip.omega_grid[-1])
-        rate = np.where(rate >= 0.0, omega_e, -omega_e)
-        x = np.interp(np.log(omega_e), strip._log_grid, np.arange(strip.omega_grid.size))
-        i = np.minimum(x.astype(int), strip.omega_grid.size - 2)
-        f = (x - i)[:, None]
-        comp = np.arange(sea.amplitudes_m.size)
-        row = self._diff[comp, i] * (1 - f) + self._diff[comp, i + 1] * f   # (n_comp, 4)
-        a3A = strip.a3[i, 0] * (1 - f[:, 0]) + strip.a3[i + 1, 0] * f[:, 0]
-        b3A = strip.b3[i, 0] * (1 - f[:, 0]) + strip.b3[i + 1, 0] * f[:, 0]
-        s, om, U = sea.sign, sea.omegas_rad_s, speed_m_s
-        # diffraction per unit wave amplitude: a3 Dw/Dt + b3 w with w = -s i omega zeta
-        h = s * om * rate * row[:, 0] - 1j * s * om * row[:, 2]              # int h3
-        hx = s * om * rate * row[:, 1] - 1j * s * om * row[:, 3]             # int xi h3
-        hA = self.e_transom * (s * om * rate * a3A - 1j * s * om * b3A)
-        u_over = U / (1j * rate)
-        p3 = self.amplitudes * (self.fk3 + h + u_over * hA)                 # eq. 3.17
-        p5 = -self.amplitudes * (self.fk5 + hx + u_over * h
-                                 + u_over * self.strip.xi_transom * hA)      # eq. 3.18
-        p1 = self.amplitudes * self.fk1
-        return p3, p5, p1
-
-    def _phasors_regular(self, U: float):
-        """``phasors`` for one component, same formulas on Python scalars (the one complex
-        division in numpy's arithmetic, as the array form does it)."""
-        k, om, amp, fk3, fk5, fk1, eA = self._reg
-        s, strip = self.sea.sign, self.strip
-        U = float(U)
-        rate = k * U - s * om
-        lo, hi = strip._grid[0], strip._grid[-1]
-        we = min(max(abs(rate), lo), hi)
-        rate = we if rate >= 0.0 else -we
-        lg0, dlg = self._log_grid_floats
-        x = (math.log(we) - lg0) / dlg
-        i = min(int(x), len(strip._grid) - 2)
-        f = x - i
-        r0, r1 = self._rows[i], self._rows[i + 1]
-        c0, c1, c2, c3 = (a * (1 - f) + b * f for a, b in zip(r0, r1))
-        a3A = self._a3A[i] * (1 - f) + self._a3A[i + 1] * f
-        b3A = self._b3A[i] * (1 - f) + self._b3A[i + 1] * f
-        h = s * om * rate * c0 - 1j * s * om * c2
-        hx = s * om * rate * c1 - 1j * s * om * c3
-        hA = eA * (s * om * rate * a3A - 1j * s * om * b3A)
-        u_over = _numpy_quotient(U, 1j * rate)
-        p3 = amp * (fk3 + h + u_over * hA)
-        p5 = -amp * (fk5 + hx + u_over * h + u_over * strip.xi_transom * hA)
-        return (p3,), (p5,), (amp * fk1,)
+    def phasors(self, speed_m_s: float) -> tuple:
+        """(P3 [N], P5 [N m], P1 [N]) per component at forward speed U [m/s] (eq. 3.17-3.18,
+        3.53; ``hold_kernel.phasors``): complex arrays, in a regular sea 1-tuples of Python
+        complex."""
+        out = np.empty((3, self.kernel_comp.shape[0]), complex)
+        hold_kernel.phasors(self.kernel_consts, self.kernel_diff, self.kernel_comp,
+                            self.kernel_edge, float(speed_m_s), out)
+        if self._regular:
+            return (complex(out[0, 0]),), (complex(out[1, 0]),), (complex(out[2, 0]),)
+        return out[0], out[1], out[2]
