@@ -58,12 +58,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import NamedTuple
 
+import numpy as np
+
 from wavefoil_twin.core import foil_kernel
 from wavefoil_twin.core.environment import GRAVITY_M_S2, WATER_DENSITY_KG_M3
 from wavefoil_twin.core.foil_data import ALPHA_RAD, CD
 from wavefoil_twin.core.foil_kernel import (
-    LOCK_DAMPING_N_S_M,
-    LOCK_STIFFNESS_N_M,
     smoothstep,
 )
 from wavefoil_twin.core.theodorsen import TheodorsenTable
@@ -76,7 +76,6 @@ from wavefoil_twin.errors import TwinConfigError
 LOCK_SNAP_M = 3.0e-3
 LOCK_WAIT_S = 3.0
 RIGID_PITCH_OMEGA_RAD_S = 12.0
-_MAX_OMEGA_H = 1.0          # RK4 substeps: omega h of the stiffest term at most this
 
 THICKNESS_RATIO = 0.12            # NACA 0012: the band of immersion over which a foil emerges
 VENTILATION_RAMP_RAD = math.radians(2.0)
@@ -311,7 +310,6 @@ class FoilStepper:
                  initial_yaw_rad: float = 0.0):
         self.foil_id = foil_id
         self._yaw0 = initial_yaw_rad
-        self._yaw_cs = (initial_yaw_rad, math.cos(initial_yaw_rad), math.sin(initial_yaw_rad))
         self.p = params
         self.name = f'foil.{foil_id}'
         self.input_signals = tuple(f'hull.{q}' for q in _HULL_INPUTS) + tuple(
@@ -329,7 +327,10 @@ class FoilStepper:
         self.y = [0.0, 0.0, 0.0, 0.0]
         self.locked = True
         self._lock_wait_s = 0.0
-        self._theodorsen = TheodorsenTable()
+        # C(k) for |C| (eq. 3.43-3.44) as foil_kernel.step reads it; none: the steady |C| = 1
+        table = TheodorsenTable()
+        self._theodorsen = np.array([table._lk, table._f, table._g]) if \
+            params.lift_deficiency == 'theodorsen' else np.empty((3, 0))
         b = 0.5 * params.chord_m
         a = params.pivot_position
         ma = params.added_mass_kg
@@ -351,7 +352,6 @@ class FoilStepper:
         self._surface: _Surface | None = None  # this step's surface; None: no effect at all
         self._immersion, self._phi = params.depth_m, 1.0
         self._lift_on_chord = params.lift_direction == 'chord'
-        self._heave_mass_kg = params.mass_kg + params.added_mass_kg
         # A spring whose pitch mode sits far above the wave band (sqrt(k/J) > 12 rad/s) barely
         # deflects; resolving that mode across the lagged hull/foil boundary would need steps
         # far below 0.01 s, so such a foil is held rigid in pitch (thesis 5.2.3's "pitch ~ 0").
@@ -418,70 +418,27 @@ class FoilStepper:
                 self.locked = True
         return 1.0 if self.locked else 0.999
 
-    def _hold(self, inputs: Mapping[str, float], dt_s: float) -> _Hold:
-        """The step's held inputs; advances the heave lock's state by ``dt_s``."""
-        p = self.p
-        (U, Ud, h0, hd0, hdd, q0, qd0, qdd, xb, we, yb, yaw, vb, uw0, ww0, uwd, wwd, cz,
-         requested) = self._pick_inputs(inputs)
-        cabs = 1.0
-        if p.lift_deficiency == 'theodorsen':
-            # |C(k)| at the flapping (encounter) frequency; k -> infinity at zero speed
-            cabs = math.hypot(*self._theodorsen(we * p.chord_m / (2.0 * abs(U)))) \
-                if abs(U) > 1e-6 else 0.5                               # eq. 3.43-3.44
-        lock = self._lock_state(min(max(requested, 0.0), 1.0), dt_s)
-        if yaw != self._yaw_cs[0]:          # the heading's cos and sin, kept while it holds
-            self._yaw_cs = (yaw, math.cos(yaw), math.sin(yaw))
-        _, cy, sy = self._yaw_cs
-        return _Hold(U, Ud, h0, hd0, hdd, q0, qd0, qdd, uw0, ww0, uwd, wwd, cabs, cz, lock, xb,
-                     yb, cy, sy, vb)
-
-    def _substep_count(self, hold: _Hold, dt_s: float) -> int:
-        """RK4 substeps that keep omega h below 1 for the stiffest term (RK4 is stable to
-        2.8): the free heave's damping and spring, and the torsion spring."""
-        p = self.p
-        stiff = 0.0
-        k = self._kstep
-        if hold.lock < 1.0:
-            m22 = self._heave_mass_kg if k is self._k else k[3] + k[2]
-            stiff = (hold.cz + hold.lock * LOCK_DAMPING_N_S_M) / m22 * dt_s + math.sqrt(
-                (p.heave_spring_n_per_m + hold.lock * LOCK_STIFFNESS_N_M) / m22) * dt_s
-        if not self.pitch_rigid:
-            stiff = max(stiff, math.sqrt(p.spring_constant_nm_per_rad / k[5]) * dt_s)
-        return max(self.substeps, math.ceil(stiff / _MAX_OMEGA_H))
-
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
         """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` (step n-1 outputs) held.
 
-        The discrete parts (lock, surface, |C(k)|, substep count) are here; the RK4 substeps
-        of eq. 3.47 and 3.59 and the loads of eq. 3.48-3.51 are the compiled kernel
-        ``core.foil_kernel.advance``.
+        The heave lock and the free-surface state are here; the rest of the step is the
+        compiled kernel ``core.foil_kernel.step``: |C(k)| at the encounter frequency, the
+        substep count, the RK4 substeps of eq. 3.47 and 3.59 and the loads of eq. 3.48-3.51.
         """
-        p = self.p
-        hold = self._hold(inputs, dt_s)
-        lock = hold.lock
+        values = self._pick_inputs(inputs)
+        lock = self._lock_state(min(max(values[-1], 0.0), 1.0), dt_s)
         y = self.y
         if lock >= 1.0:
             y = [y[0], y[1], 0.0, 0.0]
-        self._set_surface(self._immersion_at_start(y, inputs), hold[0])
-        nsub = self._substep_count(hold, dt_s)
+        self._set_surface(self._immersion_at_start(y, inputs), values[0])
         surface = self._surface
-        y, (thd, thdd, hed, hedd), loads = foil_kernel.advance(
-            self._kstep, tuple(hold), _NO_SURFACE if surface is None else tuple(surface),
-            surface is not None, self._lift_on_chord, self.pitch_rigid, STALL_ANGLE_RAD,
-            VENTILATION_RAMP_RAD, tuple(y), nsub, dt_s)
-        # the kernel's loads in ``FoilLoads`` order, unpacked rather than wrapped (every step)
-        (force_x, force_z, moment_y, heave_rate, spring, lift, drag, alpha, pto, inertia,
-         x_m, y_m, z_m) = loads
+        y, out = foil_kernel.step(
+            self._kstep, self._theodorsen, values, lock,
+            _NO_SURFACE if surface is None else tuple(surface), surface is not None,
+            self._lift_on_chord, self.pitch_rigid, STALL_ANGLE_RAD, VENTILATION_RAMP_RAD,
+            tuple(y), self.substeps, dt_s, self.p.chord_m, self._immersion, self._phi)
         self.y = list(y)
-        # the strut's coefficients, k h_e + c h_e', so the hull can solve it with its own motion
-        k_strut = c_strut = 0.0
-        if lock < 1.0:
-            k_strut = p.heave_spring_n_per_m + lock * LOCK_STIFFNESS_N_M
-            c_strut = hold.cz + lock * LOCK_DAMPING_N_S_M
-        values = (force_x, force_z, moment_y, inertia, x_m, y_m, z_m + y[2], heave_rate, y[0],
-                  thd, thdd, -spring, y[2], hed, hedd, lift, drag, alpha, pto, k_strut, c_strut
-                  ) + self._surface_outputs(alpha)
-        return dict(zip(self._keys, values))
+        return dict(zip(self._keys, out))
 
     def _immersion_at_start(self, y, inputs: Mapping[str, float]) -> float:
         """Depth of the quarter chord below the local surface at the step start [m].

@@ -4,9 +4,10 @@
 Theodorsen table look-up, the substep count) and calls ``advance`` for the RK4 substeps and the
 loads at the step's end. Numba compiles without fastmath (no reassociation, no fused
 multiply-add) and calls the same libm sin, cos and atan2, so each expression gives the doubles
-CPython gives for it, except math.hypot: CPython has its own extra-precision algorithm, numba
-calls the C library's, and the two differ in the last bit for about 1 in 400 arguments (over a
-20 s run the signals then differ by up to 1e-13 of their range; README).
+CPython gives for it, except math.hypot in the flow speed: CPython has its own extra-precision
+algorithm, numba calls the C library's, and the two differ in the last bit for about 1 in 400
+arguments (over a 20 s run the signals then differ by up to 1e-13 of their range; README).
+|C(k)| takes ``correctly_rounded_hypot``, CPython's doubles.
 
 Arguments are plain tuples of floats packed once at build time (the constants ``k``, in
 ``foil._Constants`` order) and once per step (the held inputs ``hold``, in ``foil._Hold``
@@ -21,11 +22,13 @@ import numpy as np
 
 from wavefoil_twin.core import foil_data
 from wavefoil_twin.core.jit_kernel import kernel
+from wavefoil_twin.core.theodorsen import K_TABLE_MAX, K_TABLE_MIN
 
 # the heave lock's engaging spring-damper (core/foil.py: soft enough for the explicit
 # hull/foil exchange to stay stable)
 LOCK_STIFFNESS_N_M = 2.0e3
 LOCK_DAMPING_N_S_M = 4.0e2
+MAX_OMEGA_H = 1.0               # RK4 substeps: omega h of the stiffest term at most this
 VENTILATED_LIFT_RATIO = 0.25      # Tulin (1953): C_L = (pi/2) alpha against 2 pi alpha wetted
 _CD_TABLE = np.array(foil_data._FINE)
 _CD_STEP_RAD = foil_data._STEP_RAD
@@ -312,6 +315,110 @@ def advance(k, hold, surface, has_surface, lift_on_chord, rigid, stall_rad, ramp
                           ramp_rad)
     dyn = dynamics(k, hold, y, flow, forces, rigid)
     return y, (y[1], dyn[0], y[3], dyn[1]), loads(k, hold, dt, y, flow, forces, dyn, rigid)
+
+
+@kernel
+def _two_product(a, b):
+    """a b as p + e exactly (Dekker's product with Veltkamp's split, no fused multiply-add)."""
+    p = a * b
+    t = 134217729.0 * a                 # 2^27 + 1
+    ah = t - (t - a)
+    al = a - ah
+    t = 134217729.0 * b
+    bh = t - (t - b)
+    bl = b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+@kernel
+def correctly_rounded_hypot(x, y):
+    """sqrt(x^2 + y^2), correctly rounded as CPython's math.hypot computes it (libm's hypot,
+    which numba calls for math.hypot, is not: it differs in the last bit for about 1 pair in
+    200): the square root of the rounded sum, corrected once by the exactly computed residual
+    x^2 + y^2 - h^2. Outside 1e-140..1e140 (no such |C| or speed) it is libm's."""
+    x, y = abs(x), abs(y)
+    if x < y:
+        x, y = y, x
+    if y == 0.0 or not (1e-140 < y and x < 1e140):
+        return math.hypot(x, y)
+    h = math.sqrt(x * x + y * y)
+    px, ex = _two_product(x, x)
+    py, ey = _two_product(y, y)
+    ph, eh = _two_product(h, h)
+    s = px + py
+    bp = s - px
+    es = (px - (s - bp)) + (py - bp)                # px + py = s + es exactly
+    return h + ((s - ph) + (es + ex + ey - eh)) / (2.0 * h)
+
+
+@kernel
+def lift_deficiency_abs(table, k):
+    """|C(k)| from Theodorsen's table (3, n: log k on a uniform grid, F, G;
+    theodorsen.TheodorsenTable): k below the grid 1, above it 1/2."""
+    if k <= K_TABLE_MIN:
+        return 1.0
+    if k >= K_TABLE_MAX:
+        return 0.5
+    lk, f, g = table[0], table[1], table[2]
+    x = (math.log(k) - lk[0]) / (lk[1] - lk[0])
+    i = min(int(x), lk.size - 2)
+    w = x - i
+    return correctly_rounded_hypot(f[i] + w * (f[i + 1] - f[i]), g[i] + w * (g[i + 1] - g[i]))
+
+
+@kernel
+def substep_count(k, cz, lock, rigid, substeps, dt):
+    """RK4 substeps that keep omega h below ``MAX_OMEGA_H`` for the stiffest term (RK4 is
+    stable to 2.8): the free heave's damping and spring, and the torsion spring."""
+    stiff = 0.0
+    if lock < 1.0:
+        m22 = k[3] + k[2]
+        stiff = (cz + lock * LOCK_DAMPING_N_S_M) / m22 * dt + math.sqrt(
+            (k[15] + lock * LOCK_STIFFNESS_N_M) / m22) * dt
+    if not rigid:
+        stiff = max(stiff, math.sqrt(k[13] / k[5]) * dt)
+    return max(substeps, math.ceil(stiff / MAX_OMEGA_H))
+
+
+@kernel
+def step(k, theodorsen, v, lock, surface, has_surface, lift_on_chord, rigid, stall_rad,
+         ramp_rad, y, substeps, dt, chord, immersion, phi):
+    """One macro step of FoilStepper.step from its picked inputs ``v`` (every input but the
+    elevation, in input order), the lock's strength ``lock`` and the surface state.
+
+    ``theodorsen``: the C(k) table for |C| at the encounter frequency (eq. 3.43-3.44), or an
+    empty (3, 0) one for the steady |C| = 1. ``chord`` [m]; ``immersion`` [m] and ``phi``:
+    the quarter chord's immersion at the step start and the wetted fraction, for the last
+    four outputs.
+
+    Returns (y, the 25 output values in FoilStepper.output_signals order).
+    """
+    (U, Ud, h0, hd0, hdd, q0, qd0, qdd, xb, we, yb, yaw, vb, uw0, ww0, uwd, wwd, cz) = (
+        v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11], v[12],
+        v[13], v[14], v[15], v[16], v[17])
+    cabs = 1.0
+    if theodorsen.shape[1] > 0:
+        # |C(k)| at the flapping (encounter) frequency; k -> infinity at zero speed
+        cabs = lift_deficiency_abs(theodorsen, we * chord / (2.0 * abs(U))) \
+            if abs(U) > 1e-6 else 0.5
+    hold = (U, Ud, h0, hd0, hdd, q0, qd0, qdd, uw0, ww0, uwd, wwd, cabs, cz, lock, xb, yb,
+            math.cos(yaw), math.sin(yaw), vb)
+    nsub = substep_count(k, cz, lock, rigid, substeps, dt)
+    y, (thd, thdd, hed, hedd), out = advance(k, hold, surface, has_surface, lift_on_chord,
+                                             rigid, stall_rad, ramp_rad, y, nsub, dt)
+    (force_x, force_z, moment_y, heave_rate, spring, lift, drag, alpha, pto, inertia, x_m, y_m,
+     z_m) = out
+    # the strut's coefficients, k h_e + c h_e', so the hull can solve it with its own motion
+    k_strut = c_strut = 0.0
+    if lock < 1.0:
+        k_strut = k[15] + lock * LOCK_STIFFNESS_N_M
+        c_strut = cz + lock * LOCK_DAMPING_N_S_M
+    factor = 1.0
+    if has_surface:
+        factor = surface_lift_factor(surface[1], surface[2], alpha, stall_rad, ramp_rad)
+    return y, (force_x, force_z, moment_y, inertia, x_m, y_m, z_m + y[2], heave_rate, y[0],
+               thd, thdd, -spring, y[2], hed, hedd, lift, drag, alpha, pto, k_strut, c_strut,
+               immersion, immersion / chord, phi, factor)
 
 
 def load(stall_rad: float, ramp_rad: float) -> None:

@@ -11,21 +11,20 @@ the foil force sums and the free foils' struts (``core/hull.py``'s module docstr
 interpreted and compiled users of the coefficients share one implementation.
 
 Numba compiles without fastmath and calls the same libm log, log10, sin, cos and pow, so each
-expression gives the doubles CPython gives for it (complex products as CPython multiplies,
-numpy's complex quotient written out), with two exceptions in the last bit: math.hypot
-(CPython's own algorithm; here libm's) in the foils' |C(k)|, and irregular seas, whose
-phasors the interpreted code took from numpy's vectorised (on FMA CPUs fused) complex
-arithmetic and whose log-frequency position from np.interp. Cached on disk
+expression gives the doubles the interpreted code gave for it: complex products as CPython
+(and numpy, here) multiply, numpy's complex quotient written out, an irregular sea's
+log-frequency position by np.interp as the array code had it, |C(k)| with foil_kernel's
+correctly rounded hypot (CPython's), and squares by libm's pow as CPython's ``x ** 2``. Cached on disk
 (core/jit_kernel.py).
 
-Packed arguments, built once per hull (``HullStepper._hold_tables``):
-
-``consts`` (``N_CONSTS`` floats, indices below), ``rows`` the strip theory's sums per grid
-frequency (n_omega, 8), ``theodorsen`` the C(k) table (3, n_k: log k, F, G), ``wave`` the wave
-resistance table (n_tau, 6: tau, c, and the interval's cubic c3..c0), ``levers`` the foils
-(n_foils, 4: x, depth, chord, span) and an excitation's ``diff`` (n_comp, n_omega, 4) complex
-diffraction sums, ``comp`` (n_comp, 7) complex (k_x, omega, amplitude, FK3, FK5, FK1, transom
-e) and ``edge`` (2, n_omega) the transom section's a3, b3.
+Packed arguments, built once per hull (``HullStepper._hold_tables``): ``consts``
+(``N_CONSTS`` floats, indices below), ``rows`` the strip theory's sums per grid frequency
+(n_omega, 8), ``theodorsen`` the C(k) table (foil_kernel.lift_deficiency_abs), ``wave`` the
+wave resistance table (n_tau, 6: tau, c, and the interval's cubic c3..c0), ``levers`` the
+foils (n_foils, 4: x, depth, chord, span), and per excitation ``diff`` (n_comp, n_omega, 4)
+the complex diffraction sums, ``comp`` (n_comp, 7) complex (k_x, omega, amplitude, FK3, FK5,
+FK1, transom e) and ``edge`` (4, n_omega) the transom section's a3, b3, the grid's log omega
+and the grid's indices (as floats, np.interp's values).
 """
 from __future__ import annotations
 
@@ -33,6 +32,7 @@ import math
 
 import numpy as np
 
+from wavefoil_twin.core.foil_kernel import lift_deficiency_abs
 from wavefoil_twin.core.jit_kernel import kernel
 
 # consts: the grid (first log, log step, first and last frequency, size), the transom's xi,
@@ -43,10 +43,9 @@ from wavefoil_twin.core.jit_kernel import kernel
 # time
 (LG0, DLG, LO, HI, N_GRID, XI_A, MASS, INERTIA, RHO, G, SIGN, PEAK_KX, PEAK_SOM, FOIL_TERMS,
  R_HALF_RHO_S, R_FORM, R_LENGTH, R_NU, R_CHORD, R_APP_SHAPE, R_HALF_RHO, R_AREA, W_N, W_GL,
- W_UMIN, C33, C35, C55, TH_LK0, TH_H, TH_N, TWO) = range(32)
-N_CONSTS = 32
+ W_UMIN, C33, C35, C55, TWO) = range(29)
+N_CONSTS = 29
 _RE_MIN = 1.0e4                 # core/resistance.py
-_K_MIN, _K_MAX = 1e-4, 1e3      # core/theodorsen.py's table range
 
 
 @kernel
@@ -109,6 +108,20 @@ def _numpy_quotient(a, b):
 
 
 @kernel
+def _component_position(consts, edge, omega, irregular):
+    """(index i, weight f) of a component's |psi'| = omega [rad/s], inside the grid, on the
+    log-frequency grid: in a regular sea as ``row_position`` (the one-component code's
+    arithmetic), in an irregular one as np.interp on the grid's logs (the array code's),
+    each the doubles of the interpreted code it replaces."""
+    if not irregular:
+        i, f, _ = row_position(consts, omega)
+        return i, f
+    x = np.interp(math.log(omega), edge[2], edge[3])
+    i = min(int(x), int(consts[N_GRID]) - 2) if x >= 0.0 else 0
+    return i, x - i
+
+
+@kernel
 def phasors(consts, diff, comp, edge, U, out):
     """(P3 [N], P5 [N m], P1 [N]) of every component at forward speed U [m/s] into the rows of
     ``out`` (3, n_comp) complex (eq. 3.17-3.18, 3.53; ``Excitation.phasors``).
@@ -123,7 +136,7 @@ def phasors(consts, diff, comp, edge, U, out):
         rate = k * U - s * om
         we = min(max(abs(rate), consts[LO]), consts[HI])
         rate = we if rate >= 0.0 else -we
-        i, f, _ = row_position(consts, we)
+        i, f = _component_position(consts, edge, we, comp.shape[0] > 1)
         g = 1 - f
         c0 = diff[j, i, 0] * g + diff[j, i + 1, 0] * f
         c1 = diff[j, i, 1] * g + diff[j, i + 1, 1] * f
@@ -184,21 +197,6 @@ def calm_water_resistance(consts, wave, U):
 
 
 @kernel
-def _theodorsen_abs(consts, theodorsen, k):
-    """|C(k)| from the table (theodorsen.TheodorsenTable, then hypot)."""
-    if k <= _K_MIN:
-        return math.hypot(1.0, 0.0)
-    if k >= _K_MAX:
-        return math.hypot(0.5, 0.0)
-    x = (math.log(k) - consts[TH_LK0]) / consts[TH_H]
-    i = min(int(x), int(consts[TH_N]) - 2)
-    w = x - i
-    f = theodorsen[1, i] + w * (theodorsen[1, i + 1] - theodorsen[1, i])
-    g = theodorsen[2, i] + w * (theodorsen[2, i + 1] - theodorsen[2, i])
-    return math.hypot(f, g)
-
-
-@kernel
 def added_resistance(consts, theodorsen, levers, we, U, b33, b35, b55, h, hd, q, qd):
     """Joosen's R_AW [N] (eq. 3.55) with harmonic amplitudes from the state, |x|^2 = x^2 +
     (x'/we)^2, and, when FOIL_TERMS, each foil's lift damping pi rho |C| U c s AR/(AR+2) at
@@ -209,7 +207,7 @@ def added_resistance(consts, theodorsen, levers, we, U, b33, b35, b55, h, hd, q,
             x, chord, span = levers[i, 0], levers[i, 2], levers[i, 3]
             c = 0.0
             if u > 1e-6:
-                cabs = _theodorsen_abs(consts, theodorsen, we * chord / (2.0 * u))
+                cabs = lift_deficiency_abs(theodorsen, we * chord / (2.0 * u))
                 ar = span / chord
                 c = math.pi * consts[RHO] * cabs * u * chord * span * ar / (ar + 2.0)
             b33 += c

@@ -353,7 +353,6 @@ class HullStepper:
         self._levers = np.array([[f.x_m, f.depth_m, f.chord_m, f.span_m] for f in p.foils],
                                 dtype=float).reshape(-1, 4)
         theodorsen = TheodorsenTable()
-        self._theodorsen_consts = (theodorsen._lk[0], theodorsen._h, len(theodorsen._lk))
         self._theodorsen = np.array([theodorsen._lk, theodorsen._f, theodorsen._g])
         table = p.resistance.wave_table
         self._wave = np.zeros((max(len(table.tau) if table else 0, 1), 6))
@@ -382,7 +381,6 @@ class HullStepper:
                      (k.R_AREA, r.strut_count * r.strut_chord_m * r.strut_submerged_span_m),
                      (k.C33, c33), (k.C35, c35), (k.C55, c55)):
             consts[i] = v
-        consts[k.TH_LK0], consts[k.TH_H], consts[k.TH_N] = self._theodorsen_consts
         consts[k.W_N], consts[k.W_GL], consts[k.W_UMIN] = self._wave_consts
         return consts
 
