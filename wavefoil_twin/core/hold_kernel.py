@@ -14,8 +14,8 @@ Numba compiles without fastmath and calls the same libm log, log10, sin, cos and
 expression gives the doubles the interpreted code gave for it: complex products as CPython
 (and numpy, here) multiply, numpy's complex quotient written out, an irregular sea's
 log-frequency position by np.interp as the array code had it, |C(k)| with foil_kernel's
-correctly rounded hypot (CPython's), and squares by libm's pow as CPython's ``x ** 2``. Cached on disk
-(core/jit_kernel.py).
+correctly rounded hypot (CPython's), and squares by libm's pow as CPython's ``x ** 2``.
+Cached on disk (core/jit_kernel.py).
 
 Packed arguments, built once per hull (``HullStepper._hold_tables``): ``consts``
 (``N_CONSTS`` floats, indices below), ``rows`` the strip theory's sums per grid frequency

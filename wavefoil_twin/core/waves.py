@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wavefoil_twin.core import wave_kernel
 from wavefoil_twin.core.environment import GRAVITY_M_S2
 from wavefoil_twin.core.frames import exact_cos_sin
 from wavefoil_twin.core.spreading import component_offsets
@@ -140,6 +141,10 @@ class SeaState:
             self.sign * self.omegas_rad_s, self.phases_rad])
         self.__dict__['kernel_sea'] = (float(self.ramp_s), float(n == 1),
                                        float(self.long_crested), float(ca[0]), float(sa[0]))
+        # a regular wave as the wave stepper's kernel takes it (core/wave_kernel.py)
+        self.__dict__['kernel_regular'] = tuple(float(v) for v in (
+            self.ramp_s, self.wavenumbers_rad_m[0], self.omegas_rad_s[0], self.phases_rad[0],
+            self.amplitudes_m[0], ca[0], sa[0], axes[0], self.sign, *self.mean_axis_cs))
         # a regular wave's phase as plain floats (k cos a, k sin a, s omega, phi): the hull
         # evaluates it in every RK4 stage
         self.__dict__['phase_floats'] = (
@@ -440,12 +445,18 @@ class WaveStepper:
         self._pick_foil_xyz = tuple(
             (f, operator.itemgetter(f'foil.{f}.x_m', f'foil.{f}.y_m', f'foil.{f}.z_m'))
             for f in foil_ids)
+        # the regular sea's compiled step (core/wave_kernel.py): every foil's x, y, z in one
+        # C call, the spans, the outputs' buffer
+        xyz = tuple(f'foil.{f}.{q}' for f in foil_ids for q in ('x_m', 'y_m', 'z_m'))
+        self._pick_xyz = operator.itemgetter(*xyz) if len(xyz) > 1 else None
+        self._span_array = np.array([self._spans[f] for f in foil_ids], dtype=float)
         self.output_signals = ('wave.elevation_m', 'wave.encounter_phase_rad',
                                'wave.encounter_frequency_rad_s', 'wave.ramp') + tuple(
             k for f in foil_ids for k in self._orbital_keys[f])
         # the dominant component names the encounter phase and frequency of an irregular sea
         self._peak = int(np.argmax(sea.amplitudes_m))
         self._fade: tuple[SeaState, float, float] | None = None     # (old sea, t0, duration)
+        self._out = np.empty(len(self.output_signals))
 
     def set_sea_state(self, sea: SeaState, t_s: float, transition_s: float = 0.0) -> None:
         """Change the sea without restarting, crossfading from the old one.
@@ -504,12 +515,19 @@ class WaveStepper:
                              {f: (0.0, 0.0, 0.0) for f in self.foil_ids})
 
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
-        """Elevation and orbital flow at ``t_s + dt_s`` [s] from the step n-1 positions."""
-        foil_xyz = {f: pick(inputs) for f, pick in self._pick_foil_xyz}
+        """Elevation and orbital flow at ``t_s + dt_s`` [s] from the step n-1 positions; in a
+        regular sea outside a crossfade, the compiled ``wave_kernel.regular_step``."""
         x, y, yaw, u, v = self._pick_hull(inputs)
         if yaw != self._yaw_cs[0]:          # the heading's cos and sin, kept while it holds
             self._yaw_cs = (yaw, math.cos(yaw), math.sin(yaw))
         _, c, s = self._yaw_cs
         vx, vy = u * c - v * s, u * s + v * c
         # the hull has moved on during the step: predict its position at t + dt (eq. 3.64)
-        return self._outputs(t_s + dt_s, (x + vx * dt_s, y + vy * dt_s, yaw, vx, vy), foil_xyz)
+        x, y = x + vx * dt_s, y + vy * dt_s
+        if self._fade is None and self.sea.is_regular and self._pick_xyz is not None:
+            wave_kernel.regular_step(self.sea.kernel_regular, t_s + dt_s, x, y, yaw, vx, vy,
+                                     np.array(self._pick_xyz(inputs), dtype=float),
+                                     self._span_array, self._out)
+            return dict(zip(self.output_signals, self._out.tolist()))
+        foil_xyz = {f: pick(inputs) for f, pick in self._pick_foil_xyz}
+        return self._outputs(t_s + dt_s, (x, y, yaw, vx, vy), foil_xyz)
