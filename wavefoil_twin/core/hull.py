@@ -236,6 +236,7 @@ class HullStepper:
         if self._plane is not None:
             hull_kernel.load()
         self._surge_free = params.surge == 'free'
+        self._surge = (float(params.surge_mass_kg), float(self._surge_free))   # hull_kernel
         self._accel = (0.0, 0.0)            # heave and pitch accelerations at the step start
         self._hold_tables()
         u0 = params.towed_speed_m_s if params.surge == 'towed' else (
@@ -384,35 +385,39 @@ class HullStepper:
         consts[k.W_N], consts[k.W_GL], consts[k.W_UMIN] = self._wave_consts
         return consts
 
-    def _hold(self, inputs) -> _Held:
-        """What the step holds (``_Held``): the compiled part is core/hold_kernel.hold."""
-        U = self.y[1]
-        sea, exc = self.sea, self.excitation
-        table = self._following_raw is not None and self._cos_mu * sea.sign > 0.0
-        # eq. 3.55 is Gerritsma-Beukelman's radiated energy times k / omega_e for head seas; in
-        # oblique seas the wave number along the course is k cos(mu) (Salvesen 1978), so the
-        # resistance takes -cos(mu): 1 in head seas, 0 abeam
-        joosen = -self._cos_mu if not table and self._cos_mu < 0.0 else 0.0
-        values = np.array(self._pick_foils(inputs), dtype=float) if self._pick_foils else \
-            _NO_VALUES
-        out = self._phasor_out
+    def _hold_packed(self, inputs) -> tuple[tuple[float, ...], int]:
+        """The step's constants as core/hull_kernel.py takes them (its ``held``: core/
+        hold_kernel.hold's coefficients, the foil force sums and their slope, the added and
+        the calm-water resistance, the heading), and the number of free struts, whose rows
+        the hold kernel wrote into ``_strut_buf``; the phasors it wrote into ``_phasor_out``."""
+        exc = self.excitation
+        table, joosen = self._added_resistance_mode()
         minv, stiffness, damping, (fz, my, fx), raw, c_res, mask, n, clamped = hold_kernel.hold(
             self._hold_consts, self.strip.kernel_rows, self._theodorsen, self._levers,
             self._wave, exc.kernel_diff, exc.kernel_comp, exc.kernel_edge, tuple(self.y),
-            self._accel, values, joosen, out, self._strut_buf)
+            self._accel, self._foil_values(inputs), joosen, self._phasor_out, self._strut_buf)
         self.strip.clamped_count += clamped
         if table:
-            # the sea's tabulated mean force at the mean speed (on the heading it was built
-            # for), along the course: |cos(mu)| of the sea's travel to the heading
-            raw = (self._following_raw.at(U, self._t_hold) * sea.ramp(self._t_hold) ** 2
-                   * abs(self._cos_mu))
-        slope = self._force_slope(fz, my, fx, mask)
+            raw = float(self._table_added_resistance(self.y[1]))
+        return (*minv, *stiffness, *damping, fz, my, fx, raw, c_res, self._t_hold,
+                *self._force_slope(fz, my, fx, mask), *self._yaw_cs(), *self._surge), n
+
+    def _hold(self, inputs) -> _Held:
+        """What the step holds for ``_rhs`` (``_Held``), ``_hold_packed`` and the horizontal
+        plane's and the crossfade's terms."""
+        U = self.y[1]
+        sea, exc, k = self.sea, self.excitation, hull_kernel
+        packed, n = self._hold_packed(inputs)
         p2 = p6 = None
         if exc.lateral:
             p2, p6 = exc.lateral_phasors()
-        held = _Held(minv, stiffness, damping, fz, my, fx, float(raw), (out[0], out[1], out[2],
-                     p2, p6), sea.is_regular, c_res, t0=self._t_hold, slope=slope,
-                     plane=self._plane, delta=self.delta, yaw_cs=self._yaw_cs())
+        out = self._phasor_out
+        held = _Held(packed[k.MINV:k.C], packed[k.C:k.B], packed[k.B:k.FZ], packed[k.FZ],
+                     packed[k.MY], packed[k.FX], packed[k.RAW], (out[0], out[1], out[2], p2, p6),
+                     sea.is_regular, packed[k.C_RES], t0=self._t_hold,
+                     slope=packed[k.SLOPE:k.YAW_CS], plane=self._plane, delta=self.delta,
+                     yaw_cs=packed[k.YAW_CS:k.SURGE_MASS], packed=packed,
+                     strut_array=self._strut_buf[:n])
         if self._plane is not None:
             if self._drift[0] != 0.0 or self._drift[1] != 0.0:
                 held.drift = self._held_drift()
@@ -430,10 +435,27 @@ class HullStepper:
                 self._fade = None
             else:
                 held.fade = (t0, duration, old_sea, self._phasors(old_excitation, U))
-        held.packed = (*minv, *stiffness, *damping, fz, my, fx, held.raw, c_res, self._t_hold,
-                       *slope, *held.yaw_cs, self.p.surge_mass_kg, float(self._surge_free))
-        held.strut_array = self._strut_buf[:n]
         return held
+
+    def _added_resistance_mode(self) -> tuple[bool, float]:
+        """(whether the sea's tabulated added resistance applies, the factor of Joosen's):
+        the table in following seas when there is one, else eq. 3.55 in head seas."""
+        table = self._following_raw is not None and self._cos_mu * self.sea.sign > 0.0
+        # eq. 3.55 is Gerritsma-Beukelman's radiated energy times k / omega_e for head seas; in
+        # oblique seas the wave number along the course is k cos(mu) (Salvesen 1978), so the
+        # resistance takes -cos(mu): 1 in head seas, 0 abeam
+        return table, (-self._cos_mu if not table and self._cos_mu < 0.0 else 0.0)
+
+    def _table_added_resistance(self, U: float) -> float:
+        """The sea's tabulated mean force [N] at the mean speed (on the heading it was built
+        for), along the course: |cos(mu)| of the sea's travel to the heading."""
+        return (self._following_raw.at(U, self._t_hold) * self.sea.ramp(self._t_hold) ** 2
+                * abs(self._cos_mu))
+
+    def _foil_values(self, inputs) -> np.ndarray:
+        """Every foil's eight inputs (``input_signals`` order) as the hold kernel takes them."""
+        return np.array(self._pick_foils(inputs), dtype=float) if self._pick_foils else \
+            _NO_VALUES
 
     @staticmethod
     def _interpreted_phasors(held: _Held) -> None:
@@ -629,14 +651,27 @@ class HullStepper:
             self._steer(dt_s, inputs)
         if self._plane is not None and self.y[8] != self.excitation.yaw_rad:
             self._turn_excitation()
-        held = self._hold(inputs)
         h = dt_s / self.substeps
         y = self.y
         t1 = t_s + dt_s
+        sea = self.sea
+        if self._plane is None and self._fade is None and self._windage is None:
+            # no horizontal plane, crossfade or wind: the kernels alone, without ``_Held``
+            packed, n = self._hold_packed(inputs)
+            out = self._phasor_out
+            y, d, f1 = hull_kernel.advance(packed, sea.kernel_sea, sea.kernel_components,
+                                           out[0], out[1], out[2], self._strut_buf[:n],
+                                           tuple(y), t_s, h, self.substeps, t1)
+            self.y = list(y)
+            self._accel = (d[3], d[5])
+            raw = packed[hull_kernel.RAW]
+            res = hold_kernel.calm_water_resistance(self._hold_consts, self._wave, y[1]) + raw
+            return self._outputs(t1, (d[1], d[3], d[5], d[7], d[9]), (res, raw, f1))
+        held = self._hold(inputs)
         if self._plane_at_rest(held):
             p3, p5, p1 = held.phasors[:3]
             y, d, f1 = hull_kernel.advance(
-                held.packed, self.sea.kernel_sea, self.sea.kernel_components, p3, p5, p1,
+                held.packed, sea.kernel_sea, sea.kernel_components, p3, p5, p1,
                 held.strut_array, tuple(y), t_s, h, self.substeps, t1)
             y = list(y)
         else:
