@@ -11,6 +11,7 @@ import pytest
 
 from wavefoil_twin.core import foil_kernel, hold_kernel, wave_kernel
 from wavefoil_twin.core.resistance import calm_water_resistance_n, joosen_added_resistance_n
+from wavefoil_twin.core.strip_theory import Excitation
 from wavefoil_twin.core.theodorsen import TheodorsenTable
 from wavefoil_twin.core.waves import SeaState, WaveStepper
 from wavefoil_twin.sim.config import load_config
@@ -116,3 +117,36 @@ def test_regular_wave_step_is_the_interpreted_one(heading, axis, yaw, spans):
         interpreted = stepper._outputs(t, (x, y, yaw, vx, vy),
                                        {'fwd': tuple(xyz[:3]), 'aft': tuple(xyz[3:])})
         assert dict(zip(stepper.output_signals, out.tolist())) == interpreted
+
+
+def test_grid_position_is_np_interps(hull):
+    """An irregular sea's components find their row as the array code's np.interp did."""
+    grid = hull.strip._log_grid
+    xs = [*np.linspace(grid[0] - 0.5, grid[-1] + 0.5, 5001), *grid, grid[0], grid[-1]]
+    expected = np.interp(xs, grid, np.arange(grid.size)).tolist()
+    assert [hold_kernel._interp_position(grid, float(x)) for x in xs] == expected
+
+
+def test_irregular_phasors_from_the_kernel_on_a_numpy_reference(hull):
+    """Eq. 3.17-3.18 for every component with numpy arrays, as the interpreted code had them."""
+    sea = SeaState.jonswap(hs_m=0.12, tp_s=1.54, n_components=60, seed=3)
+    exc = Excitation(hull.strip, sea, froude_krylov_exponent=1.6)
+    strip, s, om, U = hull.strip, sea.sign, sea.omegas_rad_s, 0.3
+    rate = exc.kx * U - s * om
+    we = np.clip(np.abs(rate), strip.omega_grid[0], strip.omega_grid[-1])
+    rate = np.where(rate >= 0.0, we, -we)
+    x = np.interp(np.log(we), strip._log_grid, np.arange(strip.omega_grid.size))
+    i = np.minimum(x.astype(int), strip.omega_grid.size - 2)
+    f = (x - i)[:, None]
+    comp = np.arange(om.size)
+    row = exc.kernel_diff[comp, i] * (1 - f) + exc.kernel_diff[comp, i + 1] * f
+    a3A = strip.a3[i, 0] * (1 - f[:, 0]) + strip.a3[i + 1, 0] * f[:, 0]
+    b3A = strip.b3[i, 0] * (1 - f[:, 0]) + strip.b3[i + 1, 0] * f[:, 0]
+    h = s * om * rate * row[:, 0] - 1j * s * om * row[:, 2]
+    hx = s * om * rate * row[:, 1] - 1j * s * om * row[:, 3]
+    hA = exc.e_transom * (s * om * rate * a3A - 1j * s * om * b3A)
+    u_over = U / (1j * rate)
+    p3 = exc.amplitudes * (exc.fk3 + h + u_over * hA)
+    p5 = -exc.amplitudes * (exc.fk5 + hx + u_over * h + u_over * strip.xi_transom * hA)
+    for got, want in zip(exc.phasors(U), (p3, p5, exc.amplitudes * exc.fk1)):
+        assert np.allclose(got, want, rtol=0.0, atol=1e-13 * np.abs(want).max())

@@ -23,14 +23,12 @@ Packed arguments, built once per hull (``HullStepper._hold_tables``): ``consts``
 wave resistance table (n_tau, 6: tau, c, and the interval's cubic c3..c0), ``levers`` the
 foils (n_foils, 4: x, depth, chord, span), and per excitation ``diff`` (n_comp, n_omega, 4)
 the complex diffraction sums, ``comp`` (n_comp, 7) complex (k_x, omega, amplitude, FK3, FK5,
-FK1, transom e) and ``edge`` (4, n_omega) the transom section's a3, b3, the grid's log omega
-and the grid's indices (as floats, np.interp's values).
+FK1, transom e) and ``edge`` (3, n_omega) the transom section's a3, b3 and the grid's log
+omega.
 """
 from __future__ import annotations
 
 import math
-
-import numpy as np
 
 from wavefoil_twin.core.foil_kernel import lift_deficiency_abs
 from wavefoil_twin.core.jit_kernel import kernel
@@ -108,6 +106,35 @@ def _numpy_quotient(a, b):
 
 
 @kernel
+def _bisect_right(a, n, x):
+    """The index i with a[i - 1] <= x < a[i] in the sorted a[:n] (bisect.bisect_right)."""
+    lo, hi = 0, n
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if x < a[mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+@kernel
+def _interp_position(xp, x):
+    """np.interp(x, xp, arange(n)) for a finite x in numpy's arithmetic: 0 and n - 1 at and
+    beyond the ends, the grid point's index at a grid point, else slope (x - xp[j]) + j with
+    slope = (j + 1 - j) / (xp[j + 1] - xp[j])."""
+    n = xp.size
+    if not x > xp[0]:
+        return 0.0
+    if not x < xp[n - 1]:
+        return float(n - 1)
+    j = _bisect_right(xp, n, x) - 1
+    if x == xp[j]:
+        return float(j)
+    return 1.0 / (xp[j + 1] - xp[j]) * (x - xp[j]) + j
+
+
+@kernel
 def _component_position(consts, edge, omega, irregular):
     """(index i, weight f) of a component's |psi'| = omega [rad/s], inside the grid, on the
     log-frequency grid: in a regular sea as ``row_position`` (the one-component code's
@@ -116,7 +143,7 @@ def _component_position(consts, edge, omega, irregular):
     if not irregular:
         i, f, _ = row_position(consts, omega)
         return i, f
-    x = np.interp(math.log(omega), edge[2], edge[3])
+    x = _interp_position(edge[2], math.log(omega))
     i = min(int(x), int(consts[N_GRID]) - 2) if x >= 0.0 else 0
     return i, x - i
 
@@ -172,7 +199,7 @@ def _wave_coefficient(consts, wave, U):
     t = consts[W_GL] / (u * u)
     if t <= wave[0, 0]:
         return wave[0, 1]
-    i = min(np.searchsorted(wave[:, 0], t, side='right') - 1, n - 2)
+    i = min(_bisect_right(wave[:, 0], n, t) - 1, n - 2)
     d = t - wave[i, 0]
     return ((wave[i, 2] * d + wave[i, 3]) * d + wave[i, 4]) * d + wave[i, 5]
 

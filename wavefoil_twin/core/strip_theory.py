@@ -200,7 +200,7 @@ class Excitation:
         self.amplitudes = sea.amplitudes_m
         # the compiled phasors' arrays (hold_kernel.phasors): the diffraction sums, per
         # component (k_x, omega, amplitude, FK3, FK5, FK1, transom e), and per grid frequency
-        # the transom's a3, b3, log omega and the index
+        # the transom's a3, b3 and log omega
         self.kernel_consts = strip.kernel_consts.copy()
         self.kernel_consts[hold_kernel.SIGN] = sea.sign
         self.kernel_diff = np.ascontiguousarray(self._diff)
@@ -208,8 +208,7 @@ class Excitation:
             [self.kx, sea.omegas_rad_s, self.amplitudes, self.fk3, self.fk5, self.fk1,
              self.e_transom], axis=1).astype(complex))
         self.kernel_edge = np.ascontiguousarray(np.stack(
-            [strip.a3[:, 0], strip.b3[:, 0], strip._log_grid,
-             np.arange(strip.omega_grid.size, dtype=float)]))
+            [strip.a3[:, 0], strip.b3[:, 0], strip._log_grid]))
         self._regular = sea.is_regular
 
     def lateral_phasors(self) -> tuple[np.ndarray, np.ndarray]:
