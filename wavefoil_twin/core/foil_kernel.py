@@ -1,18 +1,18 @@
 """Compiled per-step arithmetic of the foil stepper (core/foil.py), one macro step per call.
 
-``FoilStepper.step`` keeps the discrete parts (the heave lock, the free-surface state, the
-Theodorsen table look-up, the substep count) and calls ``advance`` for the RK4 substeps and the
-loads at the step's end. Numba compiles without fastmath (no reassociation, no fused
-multiply-add) and calls the same libm sin, cos and atan2, so each expression gives the doubles
-CPython gives for it, except math.hypot in the flow speed: CPython has its own extra-precision
-algorithm, numba calls the C library's, and the two differ in the last bit for about 1 in 400
-arguments (over a 20 s run the signals then differ by up to 1e-13 of their range; README).
-|C(k)| takes ``correctly_rounded_hypot``, CPython's doubles.
+``FoilStepper.step`` keeps the discrete parts (the heave lock, the free-surface state) and
+calls ``step``: |C(k)| from the Theodorsen table, the substep count, ``advance`` for the RK4
+substeps and the loads at the step's end, and the step's output values. Numba compiles without
+fastmath (no reassociation, no fused multiply-add) and calls the same libm sin, cos and atan2,
+so each expression gives the doubles CPython gives for it, except math.hypot in the flow speed:
+CPython has its own extra-precision algorithm, numba calls the C library's, and the two differ
+in the last bit for about 1 in 400 arguments (README). |C(k)| takes
+``correctly_rounded_hypot``, CPython's doubles.
 
 Arguments are plain tuples of floats packed once at build time (the constants ``k``, in
-``foil._Constants`` order) and once per step (the held inputs ``hold``, in ``foil._Hold``
-order; the surface, in ``foil._Surface`` order). Compiled on the first run and cached on disk
-(core/jit_kernel.py).
+``foil._Constants`` order) and once per step (the picked inputs, from which ``step`` builds the
+held inputs ``hold`` in ``foil._Hold`` order; the surface, in ``foil._Surface`` order).
+Compiled on the first run and cached on disk (core/jit_kernel.py).
 """
 from __future__ import annotations
 
