@@ -655,8 +655,8 @@ class HullStepper:
         y = self.y
         t1 = t_s + dt_s
         sea = self.sea
-        if self._plane is None and self._fade is None and self._windage is None:
-            # no horizontal plane, crossfade or wind: the kernels alone, without ``_Held``
+        if self._rests():
+            # the kernels alone, without ``_Held``
             packed, n = self._hold_packed(inputs)
             out = self._phasor_out
             y, d, f1 = hull_kernel.advance(packed, sea.kernel_sea, sea.kernel_components,
@@ -686,6 +686,22 @@ class HullStepper:
         U = y[1]
         res = hold_kernel.calm_water_resistance(self._hold_consts, self._wave, U) + held.raw
         return self._outputs(t1, (d[1], d[3], d[5], d[7], d[9]), (res, held.raw, f1))
+
+    def _rests(self) -> bool:
+        """``_plane_at_rest`` decided before the hold: no crossfade or wind, and no
+        manoeuvring model or one with nothing forcing it (rudder, mean drift, lateral wave
+        force or flow) and no sway or yaw rate."""
+        if self._fade is not None or self._windage is not None:
+            return False
+        if self._plane is None:
+            return True
+        y, exc = self.y, self.excitation
+        if self.delta != 0.0 or y[7] != 0.0 or y[9] != 0.0 or exc.lateral:
+            return False
+        if self._drift[0] != 0.0 and self._held_drift()[0] != 0.0:
+            return False
+        # waves along (or against) the heading: no lateral flow at the surfaces
+        return y[8] == exc.yaw_rad or self.sea.along(y[8])
 
     def _plane_at_rest(self, held: _Held) -> bool:
         """Whether the horizontal plane stays at rest over the step and the sea holds, so that
