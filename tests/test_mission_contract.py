@@ -177,7 +177,8 @@ def short_file(tmp_path: Path, **extra) -> Path:
 
 
 def test_sigterm_exits_143_with_every_leg_in_the_summary(tmp_path, capsys):
-    legs = [{'name': f'leg{i}', 'duration_s': 60.0, 'sea': REGULAR,
+    # 3000 s of sim: far longer than the 1 s of wall time before the signal, however fast
+    legs = [{'name': f'leg{i}', 'duration_s': 600.0, 'sea': REGULAR,
              'command': {'mode': 'propulsion'}} for i in range(5)]
     path = short_file(tmp_path, legs=legs, record_interval_s=0.01)
     out = tmp_path / 'out'

@@ -27,10 +27,10 @@ checks a run failed, for summaries and mission reports.
   onset of surf-riding: Spyrou 1996). That is second order in the wave amplitude, and the
   model keeps it while leaving out the other second-order surge forces of the same order (the
   second-order pressure, the moving waterline), so where it carries a noticeable part of the
-  resistance the mean speed rests on an incomplete second-order balance. A mean below 1 % of
-  the force's significant amplitude is not counted: that is the order of what a finite window
-  leaves of a zero-mean force (at most F T_e / (pi T) for a period T_e in a window T; the
-  surge speed's noise at a standstill would otherwise divide by a resistance near zero).
+  resistance the mean speed rests on an incomplete second-order balance. A mean below
+  F_s T_e / (pi T) is not counted: the most a zero-mean force of significant amplitude F_s and
+  encounter period T_e leaves over a window T that is not a whole number of periods (at a
+  standstill the share would otherwise divide that residue by a resistance near zero).
 - Speed peaks: the surge speed above Fn 0.4 at most 1 % of the time (the Froude number check
   on the instantaneous speed, as the foil emergence check is on the instantaneous depth).
 """
@@ -44,7 +44,6 @@ REGULAR_STEEPNESS_MAX = 1.0 / 7.0
 EMERGED_FRACTION_MAX = 0.01
 FAST_FRACTION_MAX = 0.01          # time fraction the surge speed may spend above FROUDE_MAX
 SURGING_SHARE_MAX = 0.1           # |mean wave surge force| / mean resistance
-SURGING_FORCE_FLOOR = 0.01        # ... counted above this fraction of its significant amplitude
 STERNWAY_MAX_M_S = 0.05           # a settled mean speed astern beyond this leaves the range
 IMO_SURF_RIDING_KNOTS_PER_SQRT_M = 1.8
 KNOT_M_S = 1852.0 / 3600.0
@@ -172,17 +171,20 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
     return out
 
 
-def surging_figures(force_n, resistance_n, speed_m_s, length_m: float,
-                    g_m_s2: float) -> dict:
+def surging_figures(force_n, resistance_n, speed_m_s, length_m: float, g_m_s2: float, *,
+                    encounter_frequency_rad_s: float, window_s: float) -> dict:
     """The ``surging`` input of ``assess`` from a settled window's samples.
 
     ``force_n``, ``resistance_n`` and ``speed_m_s`` are the window's wave surge force [N],
-    resistance [N] and surge speed [m/s] (equal-length arrays, uniform samples).
+    resistance [N] and surge speed [m/s] (equal-length arrays, uniform samples);
+    ``encounter_frequency_rad_s`` its mean encounter frequency, ``window_s`` its length [s].
     """
     import numpy as np
     u = np.asarray(speed_m_s, dtype=float)
     fast = FROUDE_MAX * math.sqrt(g_m_s2 * length_m)
-    return {'mean_wave_surge_force_n': float(np.mean(force_n)),
+    return {'encounter_frequency_rad_s': float(encounter_frequency_rad_s),
+            'window_s': float(window_s),
+            'mean_wave_surge_force_n': float(np.mean(force_n)),
             'mean_resistance_n': float(np.mean(resistance_n)),
             'fast_fraction': float(np.mean(u > fast)), 'peak_speed_m_s': float(u.max()),
             'peak_froude': float(u.max()) / math.sqrt(g_m_s2 * length_m)}
@@ -193,10 +195,13 @@ def _surging_checks(f: Mapping[str, float], surge_force_amplitude_n: float) -> d
     share = abs(mean) / r if r > 0.0 else math.nan
     surging = _check(share, SURGING_SHARE_MAX,
                      'linear wave loads: zero mean at steady speed (Spyrou 1996)')
-    if abs(mean) <= SURGING_FORCE_FLOOR * surge_force_amplitude_n:
+    # a finite window's residue of a zero-mean force: F_s T_e / (pi T)
+    we, window = f['encounter_frequency_rad_s'], f['window_s']
+    floor = surge_force_amplitude_n * 2.0 / (we * window) if we > 0.0 and window > 0.0 \
+        else 0.0
+    if abs(mean) <= floor:
         surging['ok'] = True
-    surging.update(mean_wave_surge_force_n=mean, mean_resistance_n=r,
-                   force_floor_n=SURGING_FORCE_FLOOR * surge_force_amplitude_n)
+    surging.update(mean_wave_surge_force_n=mean, mean_resistance_n=r, residue_n=floor)
     peaks = _check(f['fast_fraction'], FAST_FRACTION_MAX,
                    'strip theory, moderate speed (STF 1970), on the instantaneous speed')
     peaks.update(peak_speed_m_s=f['peak_speed_m_s'], peak_froude=f['peak_froude'])
@@ -244,9 +249,12 @@ def assess_settled(ts, sel, summary: Mapping, hull, sea: Mapping) -> dict:
     from wavefoil_twin.sim.model import sea_axis
     force = ts[HULL.wave_surge_force_n][sel]
     length = hull.p.resistance.length_m
-    surging = surging_figures(force, ts[HULL.resistance_n][sel],
-                              ts[HULL.surge_speed_m_s][sel], length, hull.p.g_m_s2) \
-        if force.size else None
+    t = ts.t_s[sel]
+    surging = surging_figures(
+        force, ts[HULL.resistance_n][sel], ts[HULL.surge_speed_m_s][sel], length,
+        hull.p.g_m_s2, encounter_frequency_rad_s=float(ts[HULL.encounter_frequency_rad_s][sel]
+                                                       .mean()),
+        window_s=float(t[-1] - t[0])) if force.size > 1 else None
     # a regular wave's surge force is a sine: its amplitude is sqrt(2) sigma; a spectrum's
     # significant amplitude 2 sigma
     sigmas = math.sqrt(2.0) if sea.get('type', 'regular') == 'regular' else 2.0
