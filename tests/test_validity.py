@@ -92,15 +92,21 @@ def test_surf_riding_is_checked_in_following_seas_given_by_a_relative_heading():
     assert note != 'no surf-riding: the waves do not come from astern'
 
 
-def test_surging_names_the_mean_wave_force_and_the_speed_peaks():
-    v = validity.assess(
-        mean_speed_m_s=1.2, length_m=5.0, g_m_s2=G,
-        sea={'type': 'jonswap', 'significant_height_m': 1.0, 'peak_period_s': 5.0,
+def _assess_surging(speed, hs, tp, forces, resistances, speeds):
+    """``assess`` in a following sea with a 100 N significant surge force and the surging
+    figures of the given samples (omega_e 1 rad/s over a 1000 s window)."""
+    return validity.assess(
+        mean_speed_m_s=speed, length_m=5.0, g_m_s2=G,
+        sea={'type': 'jonswap', 'significant_height_m': hs, 'peak_period_s': tp,
              'heading': 'following'},
         surge_force_amplitude_n=100.0, resistance_n=lambda u: 10.0 * u * u,
         emerged_fractions={},
-        surging=validity.surging_figures([-2.0, 10.0], [15.0, 17.0], [1.0, 3.0], 5.0, G,
+        surging=validity.surging_figures(forces, resistances, speeds, 5.0, G,
                                          encounter_frequency_rad_s=1.0, window_s=1000.0))
+
+
+def test_surging_names_the_mean_wave_force_and_the_speed_peaks():
+    v = _assess_surging(1.2, 1.0, 5.0, [-2.0, 10.0], [15.0, 17.0], [1.0, 3.0])
     assert v['surging']['value'] == pytest.approx(4.0 / 16.0)
     assert v['speed_peaks']['value'] == pytest.approx(0.5)    # 3 m/s > 0.4 sqrt(g 5 m)
     assert v['speed_peaks']['peak_froude'] == pytest.approx(3.0 / math.sqrt(G * 5.0))
@@ -116,14 +122,7 @@ def test_a_mean_wave_force_within_a_windows_residue_is_not_counted(mean_force_n,
     """Near a standstill the resistance is near zero and any share is large: the mean counts
     only beyond what a window of T = 1000 s leaves of a zero-mean force of significant
     amplitude F_s = 100 N at omega_e = 1 rad/s: F_s T_e / (pi T) = 0.2 N."""
-    v = validity.assess(
-        mean_speed_m_s=0.05, length_m=5.0, g_m_s2=G,
-        sea={'type': 'jonswap', 'significant_height_m': 0.25, 'peak_period_s': 10.0,
-             'heading': 'following'},
-        surge_force_amplitude_n=100.0, resistance_n=lambda u: 10.0 * u * u,
-        emerged_fractions={},
-        surging=validity.surging_figures([mean_force_n] * 2, [0.02] * 2, [0.05] * 2, 5.0, G,
-                                         encounter_frequency_rad_s=1.0, window_s=1000.0))
+    v = _assess_surging(0.05, 0.25, 10.0, [mean_force_n] * 2, [0.02] * 2, [0.05] * 2)
     assert v['surging']['value'] > 5.0           # the share alone would fail
     assert v['surging']['residue_n'] == pytest.approx(100.0 * 2.0 * math.pi / (math.pi * 1000))
     assert v['surging']['ok'] is not counted
