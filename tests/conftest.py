@@ -33,3 +33,22 @@ def steppers():
     """FLEUR's steppers as the graph's nodes build them."""
     from wavefoil_twin.ros.nodes.params import load_model
     return load_model('config/fleur.yaml', [])
+
+
+@pytest.fixture(scope='session')
+def node_forker():
+    """This worker's server that forks graph nodes from a clean interpreter (node_forker.py)."""
+    from node_forker import NodeForker
+    forker = NodeForker()
+    yield forker
+    forker.close()
+
+
+@pytest.fixture(scope='module')
+def forked_nodes(node_forker):
+    """Processes-layout graphs of this module start their nodes as the console script does,
+    forked after the imports (node_forker.py), instead of as fresh interpreters."""
+    from wavefoil_twin.ros.graph import multiprocess
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(multiprocess, 'start_node', node_forker.start_node)
+        yield

@@ -8,6 +8,9 @@ from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.ros.graph.launcher import bench_graph
 from wavefoil_twin.sim.bench import bench_engine, bench_engine_against
 
+# processes-layout graphs start their nodes as the console script does (node_forker.py)
+pytestmark = pytest.mark.usefixtures('forked_nodes')
+
 ROOT = Path(__file__).resolve().parents[1]
 
 

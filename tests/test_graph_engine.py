@@ -15,6 +15,9 @@ from wavefoil_twin.sim.config import load_config
 from wavefoil_twin.sim.model import build_steppers
 from wavefoil_twin.sim.runs import simulate
 
+# processes-layout graphs start their nodes as the console script does (node_forker.py)
+pytestmark = pytest.mark.usefixtures('forked_nodes')
+
 TOY = 'toy_model:build'
 SIGNALS = ['hull.surge_speed_m_s', 'hull.heave_m', 'hull.pitch_rad', 'foil.fwd.pitch_rad',
            'foil.aft.pitch_rad']

@@ -11,6 +11,9 @@ from wavefoil_twin.ros.graph.domain import domain_lock
 from wavefoil_twin.ros.graph.launcher import run_graph
 from wavefoil_twin.ros.topic_docs import DOC_CONFIG, DOC_PATH
 
+# processes-layout graphs start their nodes as the console script does (node_forker.py)
+pytestmark = pytest.mark.usefixtures('forked_nodes')
+
 INFRASTRUCTURE = {'/rosout', '/parameter_events'}
 
 

@@ -19,6 +19,9 @@ from wavefoil_twin.sim import engine
 from wavefoil_twin.sim.config import load_config
 from wavefoil_twin.sim.model import build_steppers
 
+# processes-layout graphs start their nodes as the console script does (node_forker.py)
+pytestmark = pytest.mark.usefixtures('forked_nodes')
+
 CONFIG = 'config/fleur.yaml'
 DURATION_S, DT_S = 3.0, 0.01
 OVERRIDES = ['hull.initial_heading_deg=200', 'waves.relative_heading_deg=125',
@@ -39,7 +42,7 @@ def reference():
 
 
 @pytest.fixture(scope='module')
-def runs(tmp_path_factory):
+def runs(tmp_path_factory, forked_nodes):
     out = {}
     for layout in ('single', 'processes'):
         tmp = tmp_path_factory.mktemp(layout)

@@ -23,6 +23,9 @@ from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.ros.graph.domain import domain_lock, graph_env
 from wavefoil_twin.ros.graph.launcher import GRAPH_FILE, run_graph
 
+# processes-layout graphs start their nodes as the console script does (node_forker.py)
+pytestmark = pytest.mark.usefixtures('forked_nodes')
+
 ROOT = Path(__file__).resolve().parents[1]
 FLEUR = 'config/fleur.yaml'
 

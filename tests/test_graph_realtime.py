@@ -7,6 +7,9 @@ from toy_model import build
 from wavefoil_twin.ros.graph.launcher import run_graph
 from wavefoil_twin.sim import engine
 
+# processes-layout graphs start their nodes as the console script does (node_forker.py)
+pytestmark = pytest.mark.usefixtures('forked_nodes')
+
 TOY = 'toy_model:build'
 
 

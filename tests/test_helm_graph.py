@@ -3,6 +3,7 @@ switching legs, and the helm node's command topics."""
 import time
 
 import numpy as np
+import pytest
 import rclpy
 from geometry_msgs.msg import PointStamped
 from helm_model import HEADING_STEPS
@@ -26,6 +27,9 @@ from wavefoil_twin.ros.topics import (
     STATION_KEEPING_TOPIC,
 )
 from wavefoil_twin.sim import engine
+
+# processes-layout graphs start their nodes as the console script does (node_forker.py)
+pytestmark = pytest.mark.usefixtures('forked_nodes')
 
 CONFIG = 'config/autonaut5m.yaml'
 OBLIQUE = ['hull.horizontal_plane=free', 'waves.relative_heading_deg=150',

@@ -7,6 +7,9 @@ from wavefoil_twin.missions.graph_backend import run_mission_graph
 from wavefoil_twin.missions.runner import MissionRunner
 from wavefoil_twin.missions.spec import load_mission
 
+# processes-layout graphs start their nodes as the console script does (node_forker.py)
+pytestmark = pytest.mark.usefixtures('forked_nodes')
+
 MISSION = """
 name: tiny
 vessel: fleur
