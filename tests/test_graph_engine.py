@@ -33,8 +33,14 @@ def fleur_reference():
     return engine.run(build_steppers(load_config('config/fleur.yaml')), 20.0, 0.01)
 
 
+@pytest.fixture(scope='module')
+def fleur_engine_summary():
+    """simulate's summary of the same 20 s (one run for both layouts)."""
+    return simulate(load_config('config/fleur.yaml', ['simulation.duration_s=20']))[1]
+
+
 @pytest.mark.parametrize('layout', ['single', 'processes'])
-def test_fleur_graph_reproduces_engine(layout, fleur_reference, tmp_path):
+def test_fleur_graph_reproduces_engine(layout, fleur_reference, fleur_engine_summary, tmp_path):
     s = run_graph('config/fleur.yaml', layout=layout, duration_s=20.0, dt_s=0.01,
                   bag_dir=tmp_path / 'bag', run_dir=tmp_path / 'run', max_wall_s=150)
     assert s['error'] is None, s['error']
@@ -49,8 +55,7 @@ def test_fleur_graph_reproduces_engine(layout, fleur_reference, tmp_path):
     assert 'mean_speed_m_s' in s and 'summary_error' not in s
     assert s['mode_timeline'] == [{'t_s': 0.0, 'mode': 'propulsion'}]     # by name
     # the model's validity checks come from the same series as simulate's
-    _, engine_summary = simulate(load_config('config/fleur.yaml', ['simulation.duration_s=20']))
-    assert s['validity'] == engine_summary['validity'] and s['validity']['outside'] == []
+    assert s['validity'] == fleur_engine_summary['validity'] and s['validity']['outside'] == []
     if layout == 'processes':      # the launcher computed the hull table once for every node
         assert len(list((tmp_path / 'run' / 'vessel').glob('strip_*.npz'))) == 1
     assert_no_children(s)
