@@ -59,24 +59,31 @@ def serve() -> int:
     reply({'ready': True})
     for line in sys.stdin:
         req = json.loads(line)
-        if req['op'] == 'start':
-            os.chdir(req['cwd'])                    # the node's, as a spawned one would have
-            child = multiprocess.fork_spawn(req['name'], req['module'], req['ros_args'],
-                                            env=req['env'], log_dir=Path(req['log_dir']))
-            children[child.pid] = child.popen
-            reply({'pid': child.pid})
-        elif req['op'] == 'wait':
-            proc = children.get(req['pid'])
-            code = None if proc is None else proc.poll()
-            deadline = time.monotonic() + REAP_TIMEOUT_S
-            while code is None and proc is not None and req.get('block') and \
-                    time.monotonic() < deadline:
-                time.sleep(0.005)
-                code = proc.poll()
-            if code is not None:
-                children.pop(req['pid'], None)
-            reply({'code': code})
+        try:
+            reply(_handle(req, children))
+        except Exception as exc:             # the test side raises it (the launcher would)
+            reply({'error': f'{type(exc).__name__}: {exc}'})
     return 0
+
+
+def _handle(req: dict, children: dict) -> dict:
+    from wavefoil_twin.ros.graph import multiprocess
+    if req['op'] == 'start':
+        os.chdir(req['cwd'])                    # the node's, as a spawned one would have
+        child = multiprocess.fork_spawn(req['name'], req['module'], req['ros_args'],
+                                        env=req['env'], log_dir=Path(req['log_dir']))
+        children[child.pid] = child.popen
+        return {'pid': child.pid}
+    proc = children.get(req['pid'])             # 'wait'
+    code = None if proc is None else proc.poll()
+    deadline = time.monotonic() + REAP_TIMEOUT_S
+    while code is None and proc is not None and req.get('block') and \
+            time.monotonic() < deadline:
+        time.sleep(0.005)
+        code = proc.poll()
+    if code is not None:
+        children.pop(req['pid'], None)
+    return {'code': code}
 
 
 class RemoteProcess:
@@ -125,7 +132,10 @@ class NodeForker:
         with self._lock:
             self.proc.stdin.write((json.dumps(doc) + '\n').encode())
             self.proc.stdin.flush()
-            return self._read()
+            answer = self._read()
+        if 'error' in answer:
+            raise RuntimeError(f"node_forker: {answer['error']}")
+        return answer
 
     def wait(self, pid: int, block: bool) -> int | None:
         return self._ask({'op': 'wait', 'pid': pid, 'block': block})['code']
