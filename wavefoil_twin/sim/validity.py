@@ -112,7 +112,8 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
         (``sim.model.sea_axis``); None: the sea's ``heading``.
     surging : mapping or None
         The settled window's ``mean_wave_surge_force_n`` [N], ``mean_resistance_n`` [N],
-        ``fast_fraction`` (time fraction above Fn 0.4) and ``peak_speed_m_s`` [m/s]
+        ``fast_fraction`` (time fraction above Fn 0.4), ``peak_speed_m_s`` [m/s],
+        ``peak_froude``, ``encounter_frequency_rad_s`` and ``window_s`` [s]
         (``surging_figures``); None: no ``surging`` and ``speed_peaks`` checks.
 
     Returns
