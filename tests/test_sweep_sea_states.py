@@ -153,3 +153,22 @@ def test_speed_plot_has_a_panel_per_heading_and_a_line_per_tp(small_sweep):
         want = [(h, *MEASURED_BAND_M_S[h]) for h in sorted(MEASURED_BAND_M_S)]
         assert [v for seg in segments for v in seg] == pytest.approx(
             [v for seg in want for v in seg])
+
+
+def test_the_readme_table_is_what_the_shipped_result_prints(capsys):
+    """README "At sea scale": the grid's table comes from docs/results/sea_states_5m through
+    scripts/sea_states_table.py, marks read from the result's own band."""
+    import importlib.util
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location('sea_states_table',
+                                                  root / 'scripts' / 'sea_states_table.py')
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    result = root / 'docs' / 'results' / 'sea_states_5m'
+    assert script.measured_band(result) == MEASURED_BAND_M_S
+    assert script.main([str(result)]) == 0
+    printed = [line for line in capsys.readouterr().out.splitlines() if line]
+    readme = (root / 'README.md').read_text()
+    assert len(printed) == 2 + 17 + 1                     # header, rule, 17 seas, the count
+    for line in printed:
+        assert line in readme
