@@ -102,3 +102,23 @@ def test_a_missed_speed_setpoint_is_said(target, settled, expected):
                                                           'speed_setpoint_m_s': target}
     note = setpoint_note({'command': command, 'mean_speed_settled_m_s': settled})
     assert (expected in note) if expected else note == ''
+
+
+def test_the_speed_panels_running_mean_is_the_mean_of_the_surge_speed():
+    """A hull sailing home (x falling) at U = 0.3 m/s: the running mean is 0.3 m/s, not the
+    rate of x, which is negative."""
+    from matplotlib.figure import Figure
+
+    from wavefoil_twin.core.signals import CONTROL, HULL
+    from wavefoil_twin.missions import plots
+    from wavefoil_twin.sim.engine import TimeSeries
+    t = np.arange(0.0, 60.0, 0.1)
+    u = 0.3 + 0.1 * np.sin(2.0 * np.pi * t)                 # a whole period per second
+    names = [HULL.surge_speed_m_s, HULL.x_m, CONTROL.speed_setpoint_m_s]
+    values = np.column_stack([u, -0.3 * t, np.full(t.size, np.nan)])
+    data = plots._Data(ts=TimeSeries(names, t, values), t=t, sl=slice(None), window_s=10.0,
+                       foils=())
+    ax = Figure().subplots()
+    plots._speed(ax, data)
+    mean = next(ln for ln in ax.get_lines() if 'running mean' in ln.get_label())
+    assert np.asarray(mean.get_ydata())[t >= 10.0] == pytest.approx(0.3, abs=1e-3)

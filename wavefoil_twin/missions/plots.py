@@ -75,8 +75,11 @@ def _window_mean(t: np.ndarray, cumulative: np.ndarray, window_s: float) -> np.n
 # -- panels: each draws one axis ------------------------------------------------------------------
 def _speed(ax, d: _Data) -> None:
     ax.plot(d.t, d.ts[HULL.surge_speed_m_s][d.sl], lw=0.6, color='C0', label='surge speed U')
-    ax.plot(d.t, _window_mean(d.ts.t_s, d.ts[HULL.x_m], d.window_s)[d.sl], lw=1.4,
-            color='C3', label=f'{d.window_s:.0f} s running mean')
+    # the mean of U itself: the displacement along x would turn negative on a leg home
+    t, u = d.ts.t_s, d.ts[HULL.surge_speed_m_s]
+    run = np.concatenate(([0.0], np.cumsum(0.5 * (u[1:] + u[:-1]) * np.diff(t))))
+    ax.plot(d.t, _window_mean(t, run, d.window_s)[d.sl], lw=1.4,
+            color='C3', label=f'{d.window_s:.0f} s running mean of U')
     hold = d.ts[CONTROL.speed_setpoint_m_s][d.sl]      # NaN where no speed is held
     if np.isfinite(hold).any():
         ax.plot(d.t, hold, color='k', lw=1.0, ls=':', label='speed setpoint')
