@@ -103,8 +103,8 @@ def test_hull_sea_forces(strip, heading, speed_m_s, frequency_hz, axis_rad):
     p_gen = HullStepper._phasors(Excitation(strip, general, froude_krylov_exponent=1.6),
                                  speed_m_s)
     for x_m, y_m, t_s in [(0.0, 0.0, 0.9), (3.1, -1.2, 7.4), (-2.0, 0.5, 40.0)]:
-        fast = HullStepper._sea_forces(regular, True, p_reg, x_m, y_m, t_s)
-        full = HullStepper._sea_forces(general, False, p_gen, x_m, y_m, t_s)
+        fast = HullStepper._sea_forces(regular, p_reg, x_m, y_m, t_s)
+        full = HullStepper._sea_forces(general, p_gen, x_m, y_m, t_s)
         close(fast, full)
         assert (fast[3] != 0.0) == (axis_rad != 0.0)
 

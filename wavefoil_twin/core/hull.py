@@ -38,34 +38,32 @@ step, because extrapolating it too makes the exchange unstable at speed.
 """
 from __future__ import annotations
 
-import cmath
 import math
 import operator
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from functools import partial
 from typing import NamedTuple
 
 import numpy as np
 
-from wavefoil_twin.core import hold_kernel, hull_kernel
+from wavefoil_twin.core import hold_kernel, hull_kernel, plane_kernel
 from wavefoil_twin.core.environment import GRAVITY_M_S2, WATER_DENSITY_KG_M3
 from wavefoil_twin.core.frames import exact_cos_sin
 from wavefoil_twin.core.lifting_surface import rudder_angle_after
 from wavefoil_twin.core.resistance import ResistanceParams, calm_water_resistance_n
 from wavefoil_twin.core.signals import CONTROL, HULL, names_of
-from wavefoil_twin.core.stepper import rk4_step
 from wavefoil_twin.core.strip_theory import Excitation, StripTheory
 from wavefoil_twin.core.theodorsen import TheodorsenTable
 from wavefoil_twin.core.wave_drift import mean_drift
 from wavefoil_twin.core.waves import SeaState, crossfade_weight
-from wavefoil_twin.core.windage import WindageParams, wind_loads
+from wavefoil_twin.core.windage import WindageParams
 from wavefoil_twin.errors import TwinConfigError
 
 SURGE_MODES = ('free', 'locked', 'towed')
 EXCITATION_YAW_STEP_RAD = math.radians(1.0)
 _NO_STRUTS = np.empty((0, 9))
 _NO_VALUES = np.empty(0)
+_NO_PHASORS = np.empty(0, complex)
 # mean added resistance in following seas: none (thesis 3.2.4, after Journee 1976) or the
 # radiated-energy method (core/added_resistance.py)
 FOLLOWING_ADDED_RESISTANCE = ('none', 'gerritsma_beukelman')
@@ -156,9 +154,7 @@ class _Held:
     my: float
     fx: float
     raw: float
-    # (P3, P5, P1, P2, P6) per component, P3-P1 as the kernel's complex arrays (Python
-    # complex 1-tuples in a regular sea for ``_rhs``: ``_interpreted_phasors``); P2, P6 None:
-    # no sway force
+    # (P3, P5, P1, P2, P6) per component, complex arrays; P2, P6 None: no sway force
     phasors: tuple
     regular: bool = field(default=True)
     c_res: float = 0.0          # R_SW + R_W + R_APP = c_res U |U|, held at the step's speed
@@ -201,10 +197,11 @@ class HullStepper:
     or None (heading held, no sway).
 
     The RK4 substeps run in the compiled kernel core/hull_kernel.py while the horizontal plane
-    is at rest (``_plane_at_rest``), else in ``_rhs``, which shares the kernel's strut and
-    heave-pitch functions. The per-step hold (``_hold``: strip-theory coefficients, phasors,
-    resistance, added resistance, the foils' sums and struts) is the compiled kernel
-    core/hold_kernel.py, its tables packed once here (``_hold_tables``).
+    is at rest (``_plane_at_rest``), else in core/plane_kernel.py (the manoeuvring loads,
+    the lateral wave forces and flow, the wind, a crossfading sea), which shares the first's
+    strut and heave-pitch functions. The per-step hold (``_hold``: strip-theory
+    coefficients, phasors, resistance, added resistance, the foils' sums and struts) is the
+    compiled kernel core/hold_kernel.py, its tables packed once here (``_hold_tables``).
     """
 
     name = 'hull'
@@ -233,8 +230,6 @@ class HullStepper:
         if self._rudder is not None:
             self.input_signals += (CONTROL.rudder_angle_rad,)
         self._plane = self._plane_matrix()
-        if self._plane is not None:
-            hull_kernel.load()
         self._surge_free = params.surge == 'free'
         self._surge = (float(params.surge_mass_kg), float(self._surge_free))   # hull_kernel
         self._accel = (0.0, 0.0)            # heave and pitch accelerations at the step start
@@ -251,6 +246,7 @@ class HullStepper:
         # the wind (ENU velocity of the air [m/s]) on the above-water profile, or None
         self._windage = params.windage if params.wind_m_s != (0.0, 0.0) else None
         self._wind_m_s = params.wind_m_s
+        self._plane_tables()
         self._build_excitation(sea)
         # (t, (fz, my, fx), which foils are locked) of the previous step's foil inputs
         self._previous: tuple[float, tuple[float, float, float], int] | None = None
@@ -271,6 +267,42 @@ class HullStepper:
         det = m11 * m22 - m12 * m12
         return (m22 / det, -m12 / det, -m12 / det, m11 / det)
 
+    def _plane_tables(self) -> None:
+        """core/plane_kernel.py's vessel constants (``man``, the surfaces and the cross-flow
+        drag's tables) for the manoeuvring loads, the sway-yaw mass matrix and the windage."""
+        k, man = plane_kernel, self.maneuvering
+        consts = np.zeros(k.N_MAN)
+        if man is not None:
+            consts, self._surf, *self._cross_tables = man.kernel_tables()
+            consts[k.PLANE] = 1.0
+            consts[k.A2:k.D2 + 1] = self._plane
+        else:
+            self._surf = np.empty((0, 9))
+            self._cross_tables = [np.zeros(2), np.zeros((1, 2)), np.zeros((2, 4))]
+        w = self._windage
+        if w is not None:
+            q = 0.5 * w.rho_air_kg_m3
+            consts[k.WIND] = 1.0
+            consts[k.WIND_QX] = q * w.drag_coefficient_x * w.frontal_area_m2
+            consts[k.WIND_QY] = q * w.drag_coefficient_y * w.lateral_area_m2
+            consts[k.WIND_CENTRE] = w.lateral_centre_x_m
+        self._man = consts
+        self._no_flow = np.zeros((len(self._surf), 2))
+        self._flow = np.empty((len(self._surf), 2))      # regular_surface_flow's output
+        self._surfaces = np.array(man.surfaces if man is not None else (),
+                                  dtype=float).reshape(-1, 2)
+
+    def _plane_step(self, held: _Held) -> tuple[np.ndarray, np.ndarray]:
+        """core/plane_kernel.py's ``step`` and ``flow`` of the step ``held``."""
+        k = plane_kernel
+        step = np.zeros(k.N_STEP)
+        step[k.DELTA], (step[k.DRIFT_Y], step[k.DRIFT_N]) = held.delta, held.drift
+        step[k.FORCED], step[k.HAS_FLOW] = held.forced, held.wave_flow is not None
+        (step[k.WIND_E], step[k.WIND_N]), (step[k.CURRENT_E], step[k.CURRENT_N]) = \
+            self._wind_m_s, self.current
+        flow = self._no_flow if held.wave_flow is None else np.asarray(held.wave_flow, float)
+        return step, flow
+
     def _build_excitation(self, sea: SeaState, yaw_rad: float | None = None) -> None:
         """The excitation of ``sea`` on heading ``yaw_rad`` (default: the present yaw)."""
         yaw = self.y[8] if yaw_rad is None else yaw_rad
@@ -284,6 +316,8 @@ class HullStepper:
         self._peak_rate = (float(sea.wavenumbers_rad_m[self._peak]) * float(cb),
                            sea.sign * float(sea.omegas_rad_s[self._peak]))
         self._cos_mu = sea.sign * float(cb)
+        # P2, P6 do not depend on the speed: once per excitation
+        self._lateral_phasors = self.excitation.lateral_phasors()
         self._hold_consts = self._kernel_consts(self.excitation)
         self._phasor_out = np.empty((3, sea.amplitudes_m.size), complex)
         # mean lateral drift (core/wave_drift.py): the direction of travel of each component
@@ -403,14 +437,14 @@ class HullStepper:
                 *self._force_slope(fz, my, fx, mask), *self._yaw_cs(), *self._surge), n
 
     def _hold(self, inputs) -> _Held:
-        """What the step holds for ``_rhs`` (``_Held``), ``_hold_packed`` and the horizontal
-        plane's and the crossfade's terms."""
+        """What the step holds for the kernels (``_Held``): ``_hold_packed`` and the
+        horizontal plane's and the crossfade's terms."""
         U = self.y[1]
         sea, exc, k = self.sea, self.excitation, hull_kernel
         packed, n = self._hold_packed(inputs)
         p2 = p6 = None
         if exc.lateral:
-            p2, p6 = exc.lateral_phasors()
+            p2, p6 = self._lateral_phasors
         out = self._phasor_out
         held = _Held(packed[k.MINV:k.C], packed[k.C:k.B], packed[k.B:k.FZ], packed[k.FZ],
                      packed[k.MY], packed[k.FX], packed[k.RAW], (out[0], out[1], out[2], p2, p6),
@@ -457,20 +491,17 @@ class HullStepper:
         return np.array(self._pick_foils(inputs), dtype=float) if self._pick_foils else \
             _NO_VALUES
 
-    @staticmethod
-    def _interpreted_phasors(held: _Held) -> None:
-        """The regular sea's phasors as Python complex for ``_rhs`` (numpy scalars would
-        slow every RK4 stage)."""
-        if held.regular:
-            p3, p5, p1, p2, p6 = held.phasors
-            held.phasors = ((complex(p3[0]),), (complex(p5[0]),), (complex(p1[0]),), p2, p6)
-
-    def _surface_flow(self) -> tuple[tuple[float, float], ...] | None:
+    def _surface_flow(self) -> tuple[tuple[float, float], ...] | np.ndarray | None:
         """The lateral orbital velocity (+ port) and its rate at the struts and the rudder,
-        at the step start: the keels and the rudder see the flow at their own positions."""
+        at the step start: the keels and the rudder see the flow at their own positions
+        (a regular sea outside a crossfade: core/plane_kernel.py, into an (n, 2) array)."""
         if self.sea.along(self.y[8]) and self._fade is None:
             return None
         x, U, _, _, _, _, y, v, psi, _ = self.y
+        if self._fade is None and self.sea.is_regular:
+            plane_kernel.regular_surface_flow(self.sea.kernel_regular, self._surfaces, x, y,
+                                              psi, U, v, self._t_hold, self._flow)
+            return self._flow
         c, s = math.cos(psi), math.sin(psi)
         vx, vy, across = U * c - v * s, U * s + v * c, psi + 0.5 * math.pi
         t = self._t_hold
@@ -538,81 +569,23 @@ class HullStepper:
         (fz0, my0, fx0) = previous[1]
         return ((fz - fz0) / dt, (my - my0) / dt, (fx - fx0) / dt)
 
-    def _wave_forces(self, held: _Held, x: float, y: float, t: float) -> tuple[float, ...]:
-        forces = self._sea_forces(self.sea, held.regular, held.phasors, x, y, t)
-        if held.fade is None:
-            return forces
-        t0, duration, old_sea, old_phasors = held.fade
-        w = crossfade_weight(t, t0, duration)
-        old = self._sea_forces(old_sea, old_sea.is_regular, old_phasors, x, y, t)
-        return tuple(w * a + (1.0 - w) * b for a, b in zip(forces, old))
+    @staticmethod
+    def _kernel_sea(sea: SeaState, phasors) -> tuple:
+        """One sea as core/plane_kernel.py takes it: (sea, components, P3, P5, P1, P2, P6),
+        from the phasors (P3, P5, P1, P2, P6); P2, P6 None: no sway force."""
+        p3, p5, p1, p2, p6 = phasors
+        if p2 is None:
+            p2 = p6 = _NO_PHASORS
+        return (sea.kernel_sea, sea.kernel_components,
+                *(np.asarray(p, dtype=complex) for p in (p3, p5, p1, p2, p6)))
 
     @staticmethod
-    def _sea_forces(sea: SeaState, regular: bool, phasors, x: float, y: float,
+    def _sea_forces(sea: SeaState, phasors, x: float, y: float,
                     t: float) -> tuple[float, float, float, float, float]:
         """Heave force, pitch moment, surge force, sway force and yaw moment [N, N m, N, N,
-        N m] of one sea's phasors with the LCG at (x, y)."""
-        r = sea.ramp(t)
-        if r == 0.0:
-            return 0.0, 0.0, 0.0, 0.0, 0.0
-        p3, p5, p1, p2, p6 = phasors
-        if regular:
-            kc, ks, som, ph = sea.phase_floats
-            e = cmath.exp(1j * (kc * x + ks * y - som * t + ph))
-            forces = (float(r * (p3[0] * e).imag), float(r * (p5[0] * e).imag),
-                      float(r * (p1[0] * e).imag))
-            if p2 is None:
-                return (*forces, 0.0, 0.0)
-            return (*forces, float(r * (p2[0] * e).imag), float(r * (p6[0] * e).imag))
-        e = np.exp(1j * sea.phases(x, t, y))
-        forces = (r * float((p3 * e).imag.sum()), r * float((p5 * e).imag.sum()),
-                  r * float((p1 * e).imag.sum()))
-        if p2 is None:
-            return (*forces, 0.0, 0.0)
-        return (*forces, r * float((p2 * e).imag.sum()), r * float((p6 * e).imag.sum()))
-
-    def _rhs(self, held: _Held, t: float, y):
-        x, U, h, hd, q, qd, yy, v, psi, r = y
-        f3, f5, f1, f2, f6 = self._wave_forces(held, x, yy, t)
-        tau = t - held.t0
-        dfz, dmy, dfx = held.slope
-        fz, my = held.fz + dfz * tau, held.my + dmy * tau
-        if held.strut_array.shape[0]:
-            fz, my = hull_kernel.strut_loads(held.strut_array, tau, h, hd, qd, math.sin(q),
-                                             math.cos(q), fz, my)
-        h_acc, q_acc = hull_kernel.vertical_accelerations(held.packed, f3, f5, fz, my, h, hd, q,
-                                                          qd)
-        psi0, cp, sp = held.yaw_cs
-        if psi != psi0:
-            cp, sp = math.cos(psi), math.sin(psi)
-        fx_man = v_acc = r_acc = fy_wind = mz_wind = 0.0
-        if self._windage is not None:
-            fx_man, fy_wind, mz_wind = self._wind(U, v, cp, sp)
-        if held.plane is not None and (held.forced or v != 0.0 or r != 0.0 or f2 != 0.0
-                                       or f6 != 0.0):
-            m = self.maneuvering.mass_kg
-            flow = None if held.wave_flow is None else tuple(
-                v0 + dv * tau for v0, dv in held.wave_flow)
-            x_man, fy, mz = self.maneuvering.loads(U, v, r, held.delta, flow)
-            fy += f2 + held.drift[0] + fy_wind - m * U * r
-            mz += f6 + held.drift[1] + mz_wind
-            fx_man += x_man + m * v * r
-            a2, b2, c2, d2 = held.plane
-            v_acc = a2 * fy + b2 * mz
-            r_acc = c2 * fy + d2 * mz
-        if self._surge_free:
-            res = held.c_res * U * abs(U) + held.raw
-            u_acc = (held.fx + dfx * tau + f1 + fx_man - res) / self.p.surge_mass_kg
-        else:
-            u_acc = 0.0
-        return [U * cp - v * sp, u_acc, hd, h_acc, qd, q_acc, U * sp + v * cp, v_acc, r, r_acc]
-
-    def _wind(self, U: float, v: float, cp: float, sp: float) -> tuple[float, float, float]:
-        """Windage loads (core/windage.py): the apparent wind is the wind less the velocity
-        over ground (through the water plus the current), in body axes."""
-        (we, wn), (ce, cn) = self._wind_m_s, self.current
-        ae, an = we - (U * cp - v * sp + ce), wn - (U * sp + v * cp + cn)
-        return wind_loads(self._windage, ae * cp + an * sp, an * cp - ae * sp)
+        N m] of one sea's phasors with the LCG at (x, y) (core/plane_kernel.py)."""
+        packed = HullStepper._kernel_sea(sea, phasors)
+        return plane_kernel.sea_forces(*packed, x, y, t, np.empty((3, packed[1].shape[1])))
 
     # -- stepper ----------------------------------------------------------------------------
     def _outputs(self, t_s: float, accel, forces) -> dict[str, float]:
@@ -675,17 +648,27 @@ class HullStepper:
                 held.strut_array, tuple(y), t_s, h, self.substeps, t1)
             y = list(y)
         else:
-            self._interpreted_phasors(held)
-            rhs = partial(self._rhs, held)
-            for i in range(self.substeps):
-                y = rk4_step(rhs, t_s + i * h, y, h)
-            d = self._rhs(held, t1, y)
-            f1 = self._wave_forces(held, y[0], y[6], t1)[2]
+            y, d, f1 = self._advance_plane(held, t_s, h, t1)
         self.y = y
         self._accel = (d[3], d[5])
         U = y[1]
         res = hold_kernel.calm_water_resistance(self._hold_consts, self._wave, U) + held.raw
         return self._outputs(t1, (d[1], d[3], d[5], d[7], d[9]), (res, held.raw, f1))
+
+    def _advance_plane(self, held: _Held, t_s: float, h: float, t1: float) -> tuple:
+        """The step in core/plane_kernel.py: (y, dy/dt at t1, surge force at t1)."""
+        seas = self._kernel_sea(self.sea, held.phasors)
+        step, flow = self._plane_step(held)
+        if held.fade is not None:
+            t0, duration, old_sea, old_phasors = held.fade
+            seas += self._kernel_sea(old_sea, old_phasors)
+            step[plane_kernel.FADE:] = (1.0, t0, duration)
+        else:
+            seas += seas
+        y, d, f1 = plane_kernel.advance(
+            held.packed, seas, held.strut_array, self._man, self._surf, *self._cross_tables,
+            step, flow, tuple(self.y), t_s, h, self.substeps, t1)
+        return list(y), d, f1
 
     def _rests(self) -> bool:
         """``_plane_at_rest`` decided before the hold: no crossfade or wind, and no

@@ -3,9 +3,8 @@
 
 ``HullStepper.step`` uses ``advance`` whenever the horizontal plane stays at rest over the step
 (no manoeuvring model, or one with nothing forcing it: no rudder angle, drift, lateral wave
-force or flow, wind, sway or yaw rate) and the sea is not crossfading; otherwise, and for
-the terms only it has (manoeuvring loads, windage), it integrates ``HullStepper._rhs``. Both
-paths evaluate the vertical plane with the same expressions in the same order.
+force or flow, wind, sway or yaw rate) and the sea is not crossfading; otherwise
+core/plane_kernel.py integrates it, with this file's vertical plane, struts and sea forces.
 
 Numba compiles without fastmath (no reassociation, no fused multiply-add) and calls the same
 libm sin and cos, so the doubles are CPython's and numpy's: the wave phase's complex exponential
@@ -99,9 +98,18 @@ def ramp(t, ramp_s):
 
 
 @kernel
+def component_phase(sea, comps, j, x, y, along, t):
+    """psi_j [rad] of component j of an irregular sea at (x, y), ``along`` = x cos a + y sin a
+    on a long-crested sea's axis (eq. 3.63-3.64; ``sea_forces``)."""
+    if sea[2] != 0.0:
+        return comps[0, j] * along - comps[5, j] * t + comps[6, j]
+    return comps[3, j] * x + comps[4, j] * y - comps[5, j] * t + comps[6, j]
+
+
+@kernel
 def sea_forces(sea, comps, p3, p5, p1, x, y, t, work):
     """Heave force, pitch moment and surge force [N, N m, N] of the sea's phasors with the LCG at
-    (x, y) (HullStepper._sea_forces, eq. 3.52-3.54): Im(r P e^{i psi}) summed over the
+    (x, y) (eq. 3.52-3.54): Im(r P e^{i psi}) summed over the
     components, psi_j = k_j (x cos a_j + y sin a_j) - s omega_j t + phi_j (eq. 3.63-3.64).
 
     ``sea`` = (ramp_s, regular, long_crested, cos a, sin a); ``comps`` the rows k, cos a,
@@ -118,10 +126,7 @@ def sea_forces(sea, comps, p3, p5, p1, x, y, t, work):
     n = comps.shape[1]
     along = x * sea[3] + y * sea[4]
     for j in range(n):
-        if sea[2] != 0.0:
-            psi = comps[0, j] * along - comps[5, j] * t + comps[6, j]
-        else:
-            psi = comps[3, j] * x + comps[4, j] * y - comps[5, j] * t + comps[6, j]
+        psi = component_phase(sea, comps, j, x, y, along, t)
         s, c = math.sin(psi), math.cos(psi)
         work[0, j] = p3[j].real * s + p3[j].imag * c
         work[1, j] = p5[j].real * s + p5[j].imag * c
@@ -158,8 +163,9 @@ def vertical_accelerations(held, f3, f5, fz, my, h, hd, q, qd):
 
 @kernel
 def rhs(held, sea, comps, p3, p5, p1, struts, work, t, y):
-    """The state derivative at ``t`` with the horizontal plane at rest (HullStepper._rhs)
-    and the surge force at ``t``: (dy/dt as a 10-tuple, Froude-Krylov surge force)."""
+    """The state derivative at ``t`` with the horizontal plane at rest (plane_kernel.rhs
+    without the plane's terms) and the surge force at ``t``: (dy/dt as a 10-tuple,
+    Froude-Krylov surge force)."""
     x, U, h, hd, q, qd, yy, v, psi, r = y
     f3, f5, f1 = sea_forces(sea, comps, p3, p5, p1, x, yy, t, work)
     tau = t - held[T0]
@@ -212,11 +218,3 @@ def advance(held, sea, comps, p3, p5, p1, struts, y, t_s, h, nsub, t1):
         y = _rk4_combine(y, h6, k1, k2, k3, k4)
     d, f1 = rhs(held, sea, comps, p3, p5, p1, struts, work, t1, y)
     return y, d, f1
-
-
-def load() -> None:
-    """Load (compile on the first run) the functions HullStepper's interpreted path calls
-    (a manoeuvring vessel), at build time rather than in the first step that needs them."""
-    held = (1.0,) * N_HELD
-    strut_loads(np.empty((0, 9)), 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0)
-    vertical_accelerations(held, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)

@@ -42,10 +42,10 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+from wavefoil_twin.core import plane_kernel
 from wavefoil_twin.core.foil import STALL_ANGLE_RAD as SECTION_STALL_ANGLE_RAD
 from wavefoil_twin.errors import TwinConfigError
 
-HALF_PI = 0.5 * math.pi
 DEFAULT_ASPECT_RATIO_FACTOR = 2.0
 # Steering gear: SOLAS II-1/29.3.2 asks a ship's main steering gear for 35 deg on one side to
 # 30 deg on the other in 28 s (2.3 deg/s); a small craft's electric actuator is faster. The
@@ -228,27 +228,13 @@ def surface_constants(surface: LiftingSurface, rho_kg_m3: float) -> SurfaceConst
 
 
 def force_coefficients(alpha_rad: float, k: SurfaceConstants) -> tuple[float, float]:
-    """(C_L, C_D) at angle of attack ``alpha_rad`` in [-pi, pi] (module docstring)."""
-    a = abs(alpha_rad)
-    sign = 1.0 if alpha_rad >= 0.0 else -1.0
-    if a > HALF_PI:                        # flow from astern: the mirrored curve
-        a = math.pi - a
-        sign = -sign
-    if a <= k.stall:
-        cl = k.slope * a
-        return sign * cl, k.induced * cl * cl
-    s, c = math.sin(a), math.cos(a)
-    return sign * (2.0 * k.a1 * s * c + k.a2 * c * c / s), k.b1 * s * s + k.b2 * c
+    """(C_L, C_D) at angle of attack ``alpha_rad`` in [-pi, pi] (module docstring; compiled:
+    core/plane_kernel.py, which the hull's step calls)."""
+    return plane_kernel.force_coefficients(float(alpha_rad), tuple(k))
 
 
 def surface_loads(u: float, w: float, delta_rad: float,
                   k: SurfaceConstants) -> tuple[float, float]:
-    """(X [N], Y [N]) on a surface moving at (u, w) [m/s] turned by ``delta_rad`` [rad]."""
-    alpha = math.atan2(w, u) + delta_rad
-    if alpha > math.pi:
-        alpha -= 2.0 * math.pi
-    elif alpha < -math.pi:
-        alpha += 2.0 * math.pi
-    cl, cd = force_coefficients(alpha, k)
-    qv = k.half_rho_area * math.sqrt(u * u + w * w)
-    return qv * (cl * w - cd * u), -qv * (cl * u + cd * w)
+    """(X [N], Y [N]) on a surface moving at (u, w) [m/s] turned by ``delta_rad`` [rad]
+    (compiled: core/plane_kernel.py)."""
+    return plane_kernel.surface_loads(float(u), float(w), float(delta_rad), tuple(k))

@@ -51,19 +51,18 @@ course at speed u: [Y_v, Y_r - m u; N_v, N_r] [v; r] = -[Y_delta; N_delta] delta
 """
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from wavefoil_twin.core import plane_kernel
 from wavefoil_twin.core.hull_geometry import HullStations
 from wavefoil_twin.core.lifting_surface import (
     LiftingSurface,
     RudderParams,
     SurfaceConstants,
     surface_constants,
-    surface_loads,
 )
 from wavefoil_twin.core.sections import lewis_coefficients, lewis_valid_area_coefficient_range
 from wavefoil_twin.errors import TwinConfigError
@@ -181,6 +180,9 @@ class CrossFlowDrag:
             part = self._segment(c, s, self.xs[i], self.xs[i + 1])
             self.cumulative.append([a + b for a, b in zip(self.cumulative[-1], part)])
         self.total = self.cumulative[-1]
+        # as core/plane_kernel.py takes them: stations, segments (c, s), moments per station
+        self.tables = (np.array(self.xs), np.array(self.segments).reshape(-1, 2),
+                       np.array(self.cumulative).reshape(-1, 4))
 
     @staticmethod
     def _segment(c: float, s: float, a: float, b: float) -> list[float]:
@@ -192,38 +194,12 @@ class CrossFlowDrag:
             pa, pb = qa, qb
         return out
 
-    def _partial(self, x0: float) -> tuple[float, float, float, float]:
-        """M_k from the aft end to x0 (inside the stations), unrolled: it is in the hot path."""
-        i = min(bisect.bisect_right(self.xs, x0) - 1, len(self.xs) - 2)
-        c, s = self.segments[i]
-        m0, m1, m2, m3 = self.cumulative[i]
-        a = self.xs[i]
-        a2 = a * a
-        a3 = a2 * a
-        a4 = a3 * a
-        b2 = x0 * x0
-        b3 = b2 * x0
-        b4 = b3 * x0
-        d1, d2, d3, d4, d5 = x0 - a, b2 - a2, b3 - a3, b4 - a4, b4 * x0 - a4 * a
-        return (m0 + c * d1 + s * d2 / 2.0, m1 + c * d2 / 2.0 + s * d3 / 3.0,
-                m2 + c * d3 / 3.0 + s * d4 / 4.0, m3 + c * d4 / 4.0 + s * d5 / 5.0)
-
     def loads(self, v: float, r: float) -> tuple[float, float]:
-        """(Y [N], N [N m]) at sway v [m/s] and yaw rate r [rad/s]."""
+        """(Y [N], N [N m]) at sway v [m/s] and yaw rate r [rad/s] (compiled:
+        core/plane_kernel.cross_flow_loads)."""
         if self.k == 0.0:
             return 0.0, 0.0
-        m0, m1, m2, m3 = self.total
-        c0, c1, c2 = v * v, 2.0 * v * r, r * r
-        x0 = -v / r if r != 0.0 else math.inf
-        if self.xs[0] < x0 < self.xs[-1]:
-            # w < 0 aft of x0 and > 0 forward for r > 0: forward part minus aft part, which is
-            # the total minus twice the aft part
-            a0, a1, a2, a3 = self._partial(x0)
-            m0, m1, m2, m3 = m0 - 2.0 * a0, m1 - 2.0 * a1, m2 - 2.0 * a2, m3 - 2.0 * a3
-            k = -self.k if r > 0.0 else self.k
-        else:
-            k = -self.k if v + 0.5 * (self.xs[0] + self.xs[-1]) * r > 0.0 else self.k
-        return (k * (c0 * m0 + c1 * m1 + c2 * m2), k * (c0 * m1 + c1 * m2 + c2 * m3))
+        return plane_kernel.cross_flow_loads(self.k, *self.tables, float(v), float(r))
 
 
 DERIVATIVE_KEYS = ('Y_v', 'Y_r', 'N_v', 'N_r', 'Y_delta', 'N_delta')
@@ -286,6 +262,7 @@ class Maneuvering:
         self._struts = tuple(surface_constants(s, rho_kg_m3) for s in params.struts)
         self._rudder = (surface_constants(params.rudder.surface, rho_kg_m3)
                         if params.rudder is not None else None)
+        self._tables = self.kernel_tables()
 
     def _added_mass(self) -> tuple[float, float, float]:
         st = self.stations
@@ -307,6 +284,31 @@ class Maneuvering:
         si = {'Y_v': prime['Y_v'] * q * L ** 2, 'Y_r': prime['Y_r'] * q * L ** 3,
               'N_v': prime['N_v'] * q * L ** 3, 'N_r': prime['N_r'] * q * L ** 4}
         return moved_derivatives(si, self.midship_x_m)
+
+    def kernel_tables(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                     np.ndarray]:
+        """``loads``' constants as core/plane_kernel.py takes them.
+
+        Returns
+        -------
+        tuple
+            ``man`` (plane_kernel.N_MAN: the mass, Y_v/U, Y_r/U, N_v/U, N_r/U, rho C_D/2 (0:
+            no cross-flow drag), the number of struts, 1 with a rudder; the mass matrix and
+            the wind left 0 for the hull); the surfaces' constants (struts then rudder,
+            n x 9); the cross-flow drag's stations (n,), segments' drafts c + s x (n - 1, 2)
+            and draft moments up to each station (n, 4), or placeholders without it.
+        """
+        k, cross = plane_kernel, self._cross
+        surfaces = self._struts + ((self._rudder,) if self._rudder is not None else ())
+        rows = np.array([tuple(c) for c in surfaces], dtype=float).reshape(-1, 9)
+        tables = cross.tables if cross is not None else (
+            np.zeros(2), np.zeros((1, 2)), np.zeros((2, 4)))
+        man = np.zeros(k.N_MAN)
+        man[k.MASS], man[k.KYV:k.KNR + 1] = self.mass_kg, (self._kyv, self._kyr, self._knv,
+                                                            self._knr)
+        man[k.CROSS_K] = cross.k if cross is not None else 0.0
+        man[k.N_STRUTS], man[k.RUDDER] = len(self._struts), self._rudder is not None
+        return (man, rows, *tables)
 
     @property
     def surfaces(self) -> tuple[tuple[float, float], ...]:
@@ -330,27 +332,13 @@ class Maneuvering:
         """
         if v == 0.0 and r == 0.0 and delta_rad == 0.0 and wave_flow is None:
             return 0.0, 0.0, 0.0
-        flow = wave_flow or (0.0,) * (len(self._struts) + (self._rudder is not None))
-        speed = math.sqrt(u * u + v * v)
-        x_force = 0.0
-        y_force = speed * (self._kyv * v + self._kyr * r)
-        n_moment = speed * (self._knv * v + self._knr * r)
-        if self._cross is not None:
-            y, n = self._cross.loads(v, r)
-            y_force += y
-            n_moment += n
-        for k, v_w in zip(self._struts, flow):
-            x, y = surface_loads(u, v + k.x * r - v_w, 0.0, k)
-            x_force += x
-            y_force += y
-            n_moment += k.x * y
-        k = self._rudder
-        if k is not None:
-            x, y = surface_loads(u, v + k.x * r - flow[-1], delta_rad, k)
-            x_force += x
-            y_force += y
-            n_moment += k.x * y
-        return x_force, y_force, n_moment
+        man, surf, xs, segs, cum = self._tables
+        flow = np.zeros((surf.shape[0], 2))
+        if wave_flow is not None:
+            flow[:, 0] = wave_flow
+        return plane_kernel.maneuvering_loads(man, surf, xs, segs, cum, float(u), float(v),
+                                              float(r), float(delta_rad),
+                                              wave_flow is not None, flow, 0.0)
 
     def derivatives(self, u: float) -> dict[str, dict[str, float]]:
         """Linear derivatives [SI] at speed u > 0 [m/s] about a straight course.

@@ -3,7 +3,7 @@ the encounter phase and frequency, the ramp, and the orbital flow and elevation 
 (eq. 3.1, 3.28-3.30, 3.62-3.64), in one call.
 
 ``WaveStepper.step`` calls ``regular_step`` for a regular sea outside a crossfade; an irregular
-sea keeps numpy (``SeaState.kinematics``: its sums are np.dot's, in BLAS's order). The
+sea's sums are core/sea_kernel.py's (``SeaState.kinematics``). The
 expressions are ``SeaState.elevation``'s, ``component_phase``'s, ``encounter_rate``'s and the
 one-component branch of ``kinematics``, in the same order; numba compiles without fastmath and
 calls the same libm sin, cos and exp, so the doubles are CPython's. Cached on disk

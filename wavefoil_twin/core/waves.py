@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wavefoil_twin.core import wave_kernel
+from wavefoil_twin.core import sea_kernel, wave_kernel
 from wavefoil_twin.core.environment import GRAVITY_M_S2
 from wavefoil_twin.core.frames import exact_cos_sin
 from wavefoil_twin.core.spreading import component_offsets
@@ -141,6 +141,10 @@ class SeaState:
             self.sign * self.omegas_rad_s, self.phases_rad])
         self.__dict__['kernel_sea'] = (float(self.ramp_s), float(n == 1),
                                        float(self.long_crested), float(ca[0]), float(sa[0]))
+        # an irregular sea's flow and elevation as core/sea_kernel.py takes them
+        self.__dict__['kernel_spectrum'] = np.array([self.amplitudes_m, self.omegas_rad_s, axes])
+        self.__dict__['kernel_irregular'] = (float(self.sign), float(self.long_crested),
+                                             float(ca[0]), float(sa[0]), float(axes[0]))
         # a regular wave as the wave stepper's kernel takes it (core/wave_kernel.py)
         self.__dict__['kernel_regular'] = tuple(float(v) for v in (
             self.ramp_s, self.wavenumbers_rad_m[0], self.omegas_rad_s[0], self.phases_rad[0],
@@ -293,8 +297,8 @@ class SeaState:
         if self.is_regular:
             return self.ramp(t_s) * self._lists[5][0] * math.sin(
                 self.component_phase(0, x_m, t_s, y_m))
-        return self.ramp(t_s) * float(np.dot(self.amplitudes_m,
-                                             np.sin(self.phases(x_m, t_s, y_m))))
+        return sea_kernel.elevation(self.kernel_irregular, self.kernel_components,
+                                    self.kernel_spectrum, self.ramp(t_s), x_m, y_m, t_s)
 
     def orbital(self, x_m: float, z_m: float, t_s: float,
                 speed_m_s: float = 0.0) -> tuple[float, float, float, float]:
@@ -361,26 +365,9 @@ class SeaState:
             sr = self.sign * d * (k * (speed_m_s * ca + speed_y_m_s * sa) - self.sign * om)
             cb = 1.0 if axis == yaw_rad else math.cos(axis - yaw_rad)
             return self.sign * d * sp * cb, -self.sign * d * cp, sr * cp * cb, sr * sp, r * a * sp
-        psi = self.phases(x_m, t_s, y_m)
-        amplitudes = self.amplitudes_m
-        if span_m > 0.0 and not self.along(yaw_rad):
-            ky_s = self.wavenumbers_rad_m * np.sin(self.axes_rad - yaw_rad) * span_m
-            amplitudes = amplitudes * np.sinc(ky_s / (2.0 * math.pi))
-        decay = amplitudes * self.omegas_rad_s * np.exp(self.wavenumbers_rad_m * min(z_m, 0.0))
-        s, c = np.sin(psi), np.cos(psi)
-        rate = self.sign * self.phase_rates(speed_m_s, speed_y_m_s)
-        w = -self.sign * float(np.dot(decay, c))
-        dw = float(np.dot(decay * rate, s))
-        zeta = float(np.dot(amplitudes, s))
-        if self.long_crested:
-            cb = math.cos(self._axis[2] - yaw_rad)
-            u = self.sign * float(np.dot(decay, s)) * cb
-            du = float(np.dot(decay * rate, c)) * cb
-        else:
-            along = decay * np.cos(self.axes_rad - yaw_rad)
-            u = self.sign * float(np.dot(along, s))
-            du = float(np.dot(along * rate, c))
-        return r * u, r * w, r * du, r * dw, r * zeta
+        return sea_kernel.kinematics(self.kernel_irregular, self.kernel_components,
+                                     self.kernel_spectrum, r, x_m, z_m, t_s, speed_m_s, y_m,
+                                     speed_y_m_s, yaw_rad, span_m, self.along(yaw_rad))
 
 
 def span_average(ky_span: float) -> float:
@@ -406,12 +393,9 @@ def jonswap_spectrum(omega_rad_s, hs_m: float, tp_s: float, gamma: float = 3.3):
 
 
 def crossfade_weight(t_s: float, t0_s: float, duration_s: float) -> float:
-    """Weight in [0, 1] of a sea state faded in from ``t0_s`` over ``duration_s`` (half cosine)."""
-    if t_s >= t0_s + duration_s:
-        return 1.0
-    if t_s <= t0_s:
-        return 0.0
-    return 0.5 * (1.0 - math.cos(math.pi * (t_s - t0_s) / duration_s))
+    """Weight in [0, 1] of a sea state faded in from ``t0_s`` over ``duration_s`` (half cosine;
+    compiled in core/sea_kernel.py, which the hull's kernel calls too)."""
+    return sea_kernel.crossfade_weight(float(t_s), float(t0_s), float(duration_s))
 
 
 class WaveStepper:
