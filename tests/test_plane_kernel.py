@@ -42,9 +42,8 @@ def test_the_plane_at_rest_steps_as_the_vertical_kernel(speed_m_s):
     held = _held(hull, speed_m_s)
     y = (0.0, speed_m_s, 0.01, -0.02, 0.003, 0.01, 0.0, 0.0, hull.y[8], 0.0)
     sea = hull.sea
-    p3, p5, p1 = held.phasors[:3]
-    rest = hull_kernel.advance(held.packed, sea.kernel_sea, sea.kernel_components, p3, p5, p1,
-                               held.strut_array, y, 2.0, 0.005, 3, 2.015)
+    rest = hull_kernel.advance(held.packed, sea.kernel_sea, sea.kernel_components,
+                               hull._phasor_rows, held.strut_array, y, 2.0, 0.005, 3, 2.015)
     seas = hull._kernel_sea(sea, held.phasors) * 2
     step, flow = hull._plane_step(held)
     moving = plane_kernel.advance(held.packed, seas, held.strut_array, hull._man, hull._surf,
@@ -80,11 +79,11 @@ def test_a_crossfade_blends_the_two_seas_forces(t_s):
     old = hull._kernel_sea(old_sea, hull._phasors(hull.excitation, 0.8))
     step, _ = hull._plane_step(held)
     step[plane_kernel.FADE:] = (1.0, 10.0, 3.0)
-    work = np.empty((3, 4))
+    work, out = np.empty((5, 4)), np.empty(5)
     x, y = 1.3, -0.7
-    blend = plane_kernel.wave_forces(new + old, step, work, x, y, t_s)
-    f_new = plane_kernel.sea_forces(*new, x, y, t_s, work)
-    f_old = plane_kernel.sea_forces(*old, x, y, t_s, work)
+    blend = plane_kernel.wave_forces(new + old, step, work, out, x, y, t_s)
+    f_new = plane_kernel.sea_forces(*new, x, y, t_s, work, out)
+    f_old = plane_kernel.sea_forces(*old, x, y, t_s, work, out)
     w = crossfade_weight(t_s, 10.0, 3.0)
     assert blend == tuple(w * a + (1.0 - w) * b for a, b in zip(f_new, f_old))
     if t_s <= 10.0:

@@ -54,7 +54,7 @@ from wavefoil_twin.core.resistance import ResistanceParams, calm_water_resistanc
 from wavefoil_twin.core.signals import CONTROL, HULL, names_of
 from wavefoil_twin.core.strip_theory import Excitation, StripTheory
 from wavefoil_twin.core.theodorsen import TheodorsenTable
-from wavefoil_twin.core.wave_drift import mean_drift
+from wavefoil_twin.core.wave_drift import mean_drift, reflection_squared
 from wavefoil_twin.core.waves import SeaState, crossfade_weight
 from wavefoil_twin.core.windage import WindageParams
 from wavefoil_twin.errors import TwinConfigError
@@ -63,7 +63,6 @@ SURGE_MODES = ('free', 'locked', 'towed')
 EXCITATION_YAW_STEP_RAD = math.radians(1.0)
 _NO_STRUTS = np.empty((0, 9))
 _NO_VALUES = np.empty(0)
-_NO_PHASORS = np.empty(0, complex)
 # mean added resistance in following seas: none (thesis 3.2.4, after Journee 1976) or the
 # radiated-energy method (core/added_resistance.py)
 FOLLOWING_ADDED_RESISTANCE = ('none', 'gerritsma_beukelman')
@@ -247,6 +246,7 @@ class HullStepper:
         self._windage = params.windage if params.wind_m_s != (0.0, 0.0) else None
         self._wind_m_s = params.wind_m_s
         self._plane_tables()
+        self._reflection: tuple = (None, None)     # (sea, R^2 per component and station)
         self._build_excitation(sea)
         # (t, (fz, my, fx), which foils are locked) of the previous step's foil inputs
         self._previous: tuple[float, tuple[float, float, float], int] | None = None
@@ -316,15 +316,22 @@ class HullStepper:
         self._peak_rate = (float(sea.wavenumbers_rad_m[self._peak]) * float(cb),
                            sea.sign * float(sea.omegas_rad_s[self._peak]))
         self._cos_mu = sea.sign * float(cb)
-        # P2, P6 do not depend on the speed: once per excitation
-        self._lateral_phasors = self.excitation.lateral_phasors()
         self._hold_consts = self._kernel_consts(self.excitation)
-        self._phasor_out = np.empty((3, sea.amplitudes_m.size), complex)
+        # P3, P5, P1 (the hold kernel's, ``_phasor_rows``) and P2, P6, which do not depend on
+        # the speed: once per excitation
+        self._phasor_out = np.empty((5, sea.amplitudes_m.size), complex)
+        self._phasor_rows = self._phasor_out[:3]
+        self._lateral_phasors = self.excitation.lateral_phasors()
+        self._phasor_out[3:] = self._lateral_phasors
         # mean lateral drift (core/wave_drift.py): the direction of travel of each component
         # relative to the heading, mu = a - yaw (+ pi for s = -1)
         travel = sea.axes_rad - yaw + (0.0 if sea.sign > 0 else math.pi)
+        if self._reflection[0] is not sea:
+            self._reflection = (sea, reflection_squared(self.strip.stations,
+                                                        sea.wavenumbers_rad_m))
         self._drift = mean_drift(self.strip.stations, sea.wavenumbers_rad_m, sea.amplitudes_m,
-                                 travel, rho_kg_m3=self.p.rho_kg_m3, g_m_s2=self.p.g_m_s2)
+                                 travel, rho_kg_m3=self.p.rho_kg_m3, g_m_s2=self.p.g_m_s2,
+                                 reflection_sq=self._reflection[1])
 
     def set_sea_state(self, sea: SeaState, t_s: float, transition_s: float = 0.0) -> None:
         """Change the sea without restarting: rebuild the excitation and crossfade the forces.
@@ -423,13 +430,13 @@ class HullStepper:
         """The step's constants as core/hull_kernel.py takes them (its ``held``: core/
         hold_kernel.hold's coefficients, the foil force sums and their slope, the added and
         the calm-water resistance, the heading), and the number of free struts, whose rows
-        the hold kernel wrote into ``_strut_buf``; the phasors it wrote into ``_phasor_out``."""
+        the hold kernel wrote into ``_strut_buf``; the phasors it wrote into ``_phasor_rows``."""
         exc = self.excitation
         table, joosen = self._added_resistance_mode()
         minv, stiffness, damping, (fz, my, fx), raw, c_res, mask, n, clamped = hold_kernel.hold(
             self._hold_consts, self.strip.kernel_rows, self._theodorsen, self._levers,
             self._wave, exc.kernel_diff, exc.kernel_comp, exc.kernel_edge, tuple(self.y),
-            self._accel, self._foil_values(inputs), joosen, self._phasor_out, self._strut_buf)
+            self._accel, self._foil_values(inputs), joosen, self._phasor_rows, self._strut_buf)
         self.strip.clamped_count += clamped
         if table:
             raw = float(self._table_added_resistance(self.y[1]))
@@ -445,7 +452,7 @@ class HullStepper:
         p2 = p6 = None
         if exc.lateral:
             p2, p6 = self._lateral_phasors
-        out = self._phasor_out
+        out = self._phasor_rows
         held = _Held(packed[k.MINV:k.C], packed[k.C:k.B], packed[k.B:k.FZ], packed[k.FZ],
                      packed[k.MY], packed[k.FX], packed[k.RAW], (out[0], out[1], out[2], p2, p6),
                      sea.is_regular, packed[k.C_RES], t0=self._t_hold,
@@ -571,13 +578,10 @@ class HullStepper:
 
     @staticmethod
     def _kernel_sea(sea: SeaState, phasors) -> tuple:
-        """One sea as core/plane_kernel.py takes it: (sea, components, P3, P5, P1, P2, P6),
-        from the phasors (P3, P5, P1, P2, P6); P2, P6 None: no sway force."""
-        p3, p5, p1, p2, p6 = phasors
-        if p2 is None:
-            p2 = p6 = _NO_PHASORS
-        return (sea.kernel_sea, sea.kernel_components,
-                *(np.asarray(p, dtype=complex) for p in (p3, p5, p1, p2, p6)))
+        """One sea as core/plane_kernel.py takes it: (sea, components, phasors as rows), from
+        the phasors (P3, P5, P1, P2, P6); P2, P6 None: no sway force (three rows)."""
+        rows = phasors[:3] if phasors[3] is None else phasors
+        return (sea.kernel_sea, sea.kernel_components, np.array(rows, dtype=complex))
 
     @staticmethod
     def _sea_forces(sea: SeaState, phasors, x: float, y: float,
@@ -585,7 +589,8 @@ class HullStepper:
         """Heave force, pitch moment, surge force, sway force and yaw moment [N, N m, N, N,
         N m] of one sea's phasors with the LCG at (x, y) (core/plane_kernel.py)."""
         packed = HullStepper._kernel_sea(sea, phasors)
-        return plane_kernel.sea_forces(*packed, x, y, t, np.empty((3, packed[1].shape[1])))
+        return plane_kernel.sea_forces(*packed, x, y, t, np.empty((5, packed[1].shape[1])),
+                                       np.empty(5))
 
     # -- stepper ----------------------------------------------------------------------------
     def _outputs(self, t_s: float, accel, forces) -> dict[str, float]:
@@ -631,10 +636,9 @@ class HullStepper:
         if self._rests():
             # the kernels alone, without ``_Held``
             packed, n = self._hold_packed(inputs)
-            out = self._phasor_out
             y, d, f1 = hull_kernel.advance(packed, sea.kernel_sea, sea.kernel_components,
-                                           out[0], out[1], out[2], self._strut_buf[:n],
-                                           tuple(y), t_s, h, self.substeps, t1)
+                                           self._phasor_rows, self._strut_buf[:n], tuple(y),
+                                           t_s, h, self.substeps, t1)
             self.y = list(y)
             self._accel = (d[3], d[5])
             raw = packed[hull_kernel.RAW]
@@ -642,9 +646,8 @@ class HullStepper:
             return self._outputs(t1, (d[1], d[3], d[5], d[7], d[9]), (res, raw, f1))
         held = self._hold(inputs)
         if self._plane_at_rest(held):
-            p3, p5, p1 = held.phasors[:3]
             y, d, f1 = hull_kernel.advance(
-                held.packed, sea.kernel_sea, sea.kernel_components, p3, p5, p1,
+                held.packed, sea.kernel_sea, sea.kernel_components, self._phasor_rows,
                 held.strut_array, tuple(y), t_s, h, self.substeps, t1)
             y = list(y)
         else:
@@ -657,7 +660,9 @@ class HullStepper:
 
     def _advance_plane(self, held: _Held, t_s: float, h: float, t1: float) -> tuple:
         """The step in core/plane_kernel.py: (y, dy/dt at t1, surge force at t1)."""
-        seas = self._kernel_sea(self.sea, held.phasors)
+        # the hold kernel's P3, P5, P1 and the lateral P2, P6 in one buffer
+        phasors = self._phasor_out if held.phasors[3] is not None else self._phasor_rows
+        seas = (self.sea.kernel_sea, self.sea.kernel_components, phasors)
         step, flow = self._plane_step(held)
         if held.fade is not None:
             t0, duration, old_sea, old_phasors = held.fade

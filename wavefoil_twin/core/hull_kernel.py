@@ -12,8 +12,9 @@ is (cos, sin) of the phase, the phasor product's imaginary part p.real sin + p.i
 CPython and numpy multiply, and the irregular sea's component sum follows numpy's pairwise
 summation (``pairwise_sum``). Cached on disk (core/jit_kernel.py).
 
-Packed arguments: ``held`` (``HullStepper._kernel_held``), the sea's ``kernel_components``
-(core/waves.py), the phasors of the step and the free struts as an (n, 9) array.
+Packed arguments: ``held`` (``HullStepper._hold_packed``), the sea's ``kernel_components``
+(core/waves.py), the phasors of the step (rows P3, P5, P1) and the free struts as an (n, 9)
+array.
 """
 from __future__ import annotations
 
@@ -107,32 +108,36 @@ def component_phase(sea, comps, j, x, y, along, t):
 
 
 @kernel
-def sea_forces(sea, comps, p3, p5, p1, x, y, t, work):
-    """Heave force, pitch moment and surge force [N, N m, N] of the sea's phasors with the LCG at
-    (x, y) (eq. 3.52-3.54): Im(r P e^{i psi}) summed over the
-    components, psi_j = k_j (x cos a_j + y sin a_j) - s omega_j t + phi_j (eq. 3.63-3.64).
+def sea_forces(sea, comps, phasors, x, y, t, work, out):
+    """The forces [N, N m] of the sea's phasors with the LCG at (x, y) into ``out``, one per
+    row of ``phasors`` (P3, P5, P1 and in oblique seas P2, P6: heave, pitch, surge, sway,
+    yaw; HullStepper, eq. 3.52-3.54): Im(r P e^{i psi}) summed over the components,
+    psi_j = k_j (x cos a_j + y sin a_j) - s omega_j t + phi_j (eq. 3.63-3.64).
 
     ``sea`` = (ramp_s, regular, long_crested, cos a, sin a); ``comps`` the rows k, cos a,
-    sin a, k cos a, k sin a, s omega, phi; ``work`` (3, n) scratch.
+    sin a, k cos a, k sin a, s omega, phi; ``work`` (rows, n) scratch.
     """
+    m = phasors.shape[0]
     r = ramp(t, sea[0])
     if r == 0.0:
-        return 0.0, 0.0, 0.0
+        for i in range(m):
+            out[i] = 0.0
+        return
     if sea[1] != 0.0:
         psi = comps[3, 0] * x + comps[4, 0] * y - comps[5, 0] * t + comps[6, 0]
         s, c = math.sin(psi), math.cos(psi)
-        return (r * (p3[0].real * s + p3[0].imag * c), r * (p5[0].real * s + p5[0].imag * c),
-                r * (p1[0].real * s + p1[0].imag * c))
+        for i in range(m):
+            out[i] = r * (phasors[i, 0].real * s + phasors[i, 0].imag * c)
+        return
     n = comps.shape[1]
     along = x * sea[3] + y * sea[4]
     for j in range(n):
         psi = component_phase(sea, comps, j, x, y, along, t)
         s, c = math.sin(psi), math.cos(psi)
-        work[0, j] = p3[j].real * s + p3[j].imag * c
-        work[1, j] = p5[j].real * s + p5[j].imag * c
-        work[2, j] = p1[j].real * s + p1[j].imag * c
-    return (r * pairwise_sum(work[0], n), r * pairwise_sum(work[1], n),
-            r * pairwise_sum(work[2], n))
+        for i in range(m):
+            work[i, j] = phasors[i, j].real * s + phasors[i, j].imag * c
+    for i in range(m):
+        out[i] = r * pairwise_sum(work[i], n)
 
 
 @kernel
@@ -162,12 +167,13 @@ def vertical_accelerations(held, f3, f5, fz, my, h, hd, q, qd):
 
 
 @kernel
-def rhs(held, sea, comps, p3, p5, p1, struts, work, t, y):
+def rhs(held, sea, comps, phasors, struts, work, out, t, y):
     """The state derivative at ``t`` with the horizontal plane at rest (plane_kernel.rhs
     without the plane's terms) and the surge force at ``t``: (dy/dt as a 10-tuple,
-    Froude-Krylov surge force)."""
+    Froude-Krylov surge force); ``phasors`` P3, P5, P1."""
     x, U, h, hd, q, qd, yy, v, psi, r = y
-    f3, f5, f1 = sea_forces(sea, comps, p3, p5, p1, x, yy, t, work)
+    sea_forces(sea, comps, phasors, x, yy, t, work, out)
+    f3, f5, f1 = out[0], out[1], out[2]
     tau = t - held[T0]
     fz, my = held[FZ] + held[SLOPE] * tau, held[MY] + held[SLOPE + 1] * tau
     if struts.shape[0] > 0:
@@ -200,21 +206,23 @@ def _rk4_combine(y, h6, k1, k2, k3, k4):
 
 
 @kernel
-def advance(held, sea, comps, p3, p5, p1, struts, y, t_s, h, nsub, t1):
+def advance(held, sea, comps, phasors, struts, y, t_s, h, nsub, t1):
     """``nsub`` classical RK4 substeps of size ``h`` from ``t_s`` (core/stepper.rk4_step's
     arithmetic), then the derivative and the surge force at ``t1`` (the step's end).
 
     Returns (y, dy/dt at t1, Froude-Krylov surge force at t1 [N]).
     """
     work = np.empty((3, comps.shape[1]))
+    out = np.empty(3)
+    a = (held, sea, comps, phasors, struts, work, out)
     hh = 0.5 * h
     h6 = h / 6.0
     for i in range(nsub):
         t = t_s + i * h
-        k1 = rhs(held, sea, comps, p3, p5, p1, struts, work, t, y)[0]
-        k2 = rhs(held, sea, comps, p3, p5, p1, struts, work, t + hh, _axpy(y, hh, k1))[0]
-        k3 = rhs(held, sea, comps, p3, p5, p1, struts, work, t + hh, _axpy(y, hh, k2))[0]
-        k4 = rhs(held, sea, comps, p3, p5, p1, struts, work, t + h, _axpy(y, h, k3))[0]
+        k1 = rhs(*a, t, y)[0]
+        k2 = rhs(*a, t + hh, _axpy(y, hh, k1))[0]
+        k3 = rhs(*a, t + hh, _axpy(y, hh, k2))[0]
+        k4 = rhs(*a, t + h, _axpy(y, h, k3))[0]
         y = _rk4_combine(y, h6, k1, k2, k3, k4)
-    d, f1 = rhs(held, sea, comps, p3, p5, p1, struts, work, t1, y)
+    d, f1 = rhs(*a, t1, y)
     return y, d, f1

@@ -18,9 +18,9 @@ Packed arguments (``HullStepper._plane_tables`` and ``_plane_step``):
   (``lifting_surface.SurfaceConstants``).
 - ``xs``, ``segs``, ``cum``: the cross-flow drag's stations, each segment's draft c + s x and
   the draft moments up to each station (``maneuvering.CrossFlowDrag``).
-- ``seas``: (sea, components, P3, P5, P1, P2, P6) of the sea and then of the sea it crossfades
-  from (``SeaState.kernel_sea``, ``kernel_components``, the phasors; P2, P6 empty without sway
-  force), the sea itself twice outside a crossfade.
+- ``seas``: (sea, components, phasors) of the sea and then of the sea it crossfades from
+  (``SeaState.kernel_sea``, ``kernel_components``, the phasors' rows P3, P5, P1 and in
+  oblique seas P2, P6), the sea itself twice outside a crossfade.
 - ``step``: what the step holds, indices ``DELTA`` ... ``FADE_S``.
 - ``flow``: (surfaces, 2) the lateral orbital velocity at each surface and its rate.
 """
@@ -161,27 +161,6 @@ def wind_loads(man, step, U, v, cp, sp):
 
 
 @kernel
-def lateral_forces(sea, comps, p2, p6, x, y, t, work):
-    """Sway force and yaw moment [N, N m] of the sea's lateral phasors with the LCG at (x, y)
-    (as hull_kernel.sea_forces)."""
-    r = hk.ramp(t, sea[0])
-    if r == 0.0:
-        return 0.0, 0.0
-    if sea[1] != 0.0:
-        psi = comps[3, 0] * x + comps[4, 0] * y - comps[5, 0] * t + comps[6, 0]
-        s, c = math.sin(psi), math.cos(psi)
-        return r * (p2[0].real * s + p2[0].imag * c), r * (p6[0].real * s + p6[0].imag * c)
-    n = comps.shape[1]
-    along = x * sea[3] + y * sea[4]
-    for j in range(n):
-        psi = hk.component_phase(sea, comps, j, x, y, along, t)
-        s, c = math.sin(psi), math.cos(psi)
-        work[0, j] = p2[j].real * s + p2[j].imag * c
-        work[1, j] = p6[j].real * s + p6[j].imag * c
-    return r * hk.pairwise_sum(work[0], n), r * hk.pairwise_sum(work[1], n)
-
-
-@kernel
 def regular_surface_flow(sea, surfaces, x, y, psi, U, v, t, flow):
     """The lateral orbital velocity (+ port) and its rate [m/s, m/s^2] of a regular sea
     (``sea``: SeaState.kernel_regular) at each lifting surface, ``surfaces`` rows (x from the
@@ -197,38 +176,35 @@ def regular_surface_flow(sea, surfaces, x, y, psi, U, v, t, flow):
 
 
 @kernel
-def sea_forces(sea, comps, p3, p5, p1, p2, p6, x, y, t, work):
+def sea_forces(sea, comps, phasors, x, y, t, work, out):
     """Heave force, pitch moment, surge force, sway force and yaw moment [N, N m, N, N, N m]
-    of one sea's phasors with the LCG at (x, y); no sway force without lateral phasors
-    (``p2`` empty: head and following seas)."""
-    f3, f5, f1 = hk.sea_forces(sea, comps, p3, p5, p1, x, y, t, work)
-    f2 = f6 = 0.0
-    if p2.shape[0] > 0:
-        f2, f6 = lateral_forces(sea, comps, p2, p6, x, y, t, work)
-    return f3, f5, f1, f2, f6
+    of one sea's phasors (rows P3, P5, P1, and P2, P6 in oblique seas: no sway force
+    without them) with the LCG at (x, y) (hull_kernel.sea_forces)."""
+    hk.sea_forces(sea, comps, phasors, x, y, t, work, out)
+    if phasors.shape[0] < 5:
+        return out[0], out[1], out[2], 0.0, 0.0
+    return out[0], out[1], out[2], out[3], out[4]
 
 
 @kernel
-def wave_forces(seas, step, work, x, y, t):
+def wave_forces(seas, step, work, out, x, y, t):
     """``sea_forces`` of the sea, crossfaded with the old sea's while ``step[FADE]``:
-    ``seas`` = (sea, comps, P3, P5, P1, P2, P6) of the new sea, then of the old one."""
-    f3, f5, f1, f2, f6 = sea_forces(seas[0], seas[1], seas[2], seas[3], seas[4], seas[5],
-                                    seas[6], x, y, t, work)
+    ``seas`` = (sea, comps, phasors) of the new sea, then of the old one."""
+    f3, f5, f1, f2, f6 = sea_forces(seas[0], seas[1], seas[2], x, y, t, work, out)
     if step[FADE] == 0.0:
         return f3, f5, f1, f2, f6
     w = sea_kernel.crossfade_weight(t, step[FADE_T0], step[FADE_S])
-    o3, o5, o1, o2, o6 = sea_forces(seas[7], seas[8], seas[9], seas[10], seas[11], seas[12],
-                                    seas[13], x, y, t, work)
+    o3, o5, o1, o2, o6 = sea_forces(seas[3], seas[4], seas[5], x, y, t, work, out)
     return (w * f3 + (1.0 - w) * o3, w * f5 + (1.0 - w) * o5, w * f1 + (1.0 - w) * o1,
             w * f2 + (1.0 - w) * o2, w * f6 + (1.0 - w) * o6)
 
 
 @kernel
-def rhs(held, seas, struts, work, man, surf, xs, segs, cum, step, flow, t, y):
+def rhs(held, seas, struts, work, out, man, surf, xs, segs, cum, step, flow, t, y):
     """The state derivative at ``t`` (the hull's equations of motion) and the surge force at
     ``t``: (dy/dt as a 10-tuple, Froude-Krylov surge force [N])."""
     x, U, h, hd, q, qd, yy, v, psi, r = y
-    f3, f5, f1, f2, f6 = wave_forces(seas, step, work, x, yy, t)
+    f3, f5, f1, f2, f6 = wave_forces(seas, step, work, out, x, yy, t)
     tau = t - held[hk.T0]
     fz, my = held[hk.FZ] + held[hk.SLOPE] * tau, held[hk.MY] + held[hk.SLOPE + 1] * tau
     if struts.shape[0] > 0:
@@ -266,10 +242,11 @@ def advance(held, seas, struts, man, surf, xs, segs, cum, step, flow, y, t_s, h,
 
     Returns (y, dy/dt at t1, Froude-Krylov surge force at t1 [N]).
     """
-    work = np.empty((3, max(seas[1].shape[1], seas[8].shape[1])))
+    work = np.empty((5, max(seas[1].shape[1], seas[4].shape[1])))
+    out = np.empty(5)
     hh = 0.5 * h
     h6 = h / 6.0
-    a = (held, seas, struts, work, man, surf, xs, segs, cum, step, flow)
+    a = (held, seas, struts, work, out, man, surf, xs, segs, cum, step, flow)
     for i in range(nsub):
         t = t_s + i * h
         k1 = rhs(*a, t, y)[0]

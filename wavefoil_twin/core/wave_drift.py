@@ -41,9 +41,15 @@ def barrier_reflection(kt) -> np.ndarray:
     return math.pi * i / np.sqrt((math.pi * i) ** 2 + k * k)
 
 
+def reflection_squared(stations: HullStations, wavenumbers_rad_m: np.ndarray) -> np.ndarray:
+    """R^2 of every component at every station, (n, n_st): ``barrier_reflection`` at k_j T(x),
+    which does not depend on the heading (a turning hull reuses it)."""
+    return barrier_reflection(wavenumbers_rad_m[:, None] * stations.draft_m[None, :]) ** 2
+
+
 def mean_drift(stations: HullStations, wavenumbers_rad_m: np.ndarray, amplitudes_m: np.ndarray,
-               travel_rad: np.ndarray, *, rho_kg_m3: float, g_m_s2: float
-               ) -> tuple[float, float]:
+               travel_rad: np.ndarray, *, rho_kg_m3: float, g_m_s2: float,
+               reflection_sq: np.ndarray | None = None) -> tuple[float, float]:
     """Mean sway force [N] (+ to port) and yaw moment [N m] (+ counter-clockwise).
 
     Parameters
@@ -55,12 +61,15 @@ def mean_drift(stations: HullStations, wavenumbers_rad_m: np.ndarray, amplitudes
     travel_rad : ndarray
         Direction of each component's travel relative to the heading, mu_j [rad] (0
         following, pi head, pi/2 travelling to port), shape (n,).
+    reflection_sq : ndarray, optional
+        ``reflection_squared(stations, wavenumbers_rad_m)``, when the caller keeps it.
     """
     _, s = exact_cos_sin(travel_rad)
     weight = 0.5 * rho_kg_m3 * g_m_s2 * amplitudes_m ** 2 * s * np.abs(s)         # (n,)
     if not np.any(weight):
         return 0.0, 0.0
-    r2 = barrier_reflection(wavenumbers_rad_m[:, None] * stations.draft_m[None, :]) ** 2
+    r2 = reflection_sq if reflection_sq is not None else reflection_squared(
+        stations, wavenumbers_rad_m)
     per_station = weight @ r2                                        # f(x) [N/m], (n_st,)
     w = stations.weights_m
     return float(np.sum(w * per_station)), float(np.sum(w * stations.x_m * per_station))
