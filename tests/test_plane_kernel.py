@@ -5,7 +5,7 @@ flow (core/sea_kernel.py): identities with the code they stand beside.
   (core/hull_kernel.py), double for double: the vertical plane is one set of expressions.
 - A crossfade is the half-cosine blend of the two seas' forces, the old sea's before it starts
   and the new one's after it ends.
-- A regular sea's lateral flow at the struts and the rudder is SeaState.kinematics' own.
+- The lateral flow at the struts and the rudder is SeaState.kinematics' own.
 - The wind's loads are core/windage.py's.
 - The irregular sea's sums agree with numpy's dot products of the same terms (eq. 3.28-3.30)
   to round-off.
@@ -93,21 +93,24 @@ def test_a_crossfade_blends_the_two_seas_forces(t_s):
     assert f_new[3] != 0.0                  # oblique: a sway force
 
 
-def test_the_regular_seas_lateral_flow_is_kinematics():
-    hull = _hull(OBLIQUE)
-    sea = hull.sea
-    flow = np.empty((len(hull._surfaces), 2))
+@pytest.mark.parametrize('sea', [[], ['waves.type=jonswap', 'waves.n_components=40',
+                                      'waves.significant_height_m=1.0',
+                                      'waves.peak_period_s=5.0']],
+                         ids=['regular', 'jonswap'])
+def test_the_lateral_flow_at_the_surfaces_is_kinematics(sea):
+    hull = _hull(OBLIQUE + sea)
     rng = np.random.default_rng(5)
-    for _ in range(200):
+    for _ in range(100):
         x, y, psi, U, v, t = (float(a) for a in rng.uniform(-3.0, 3.0, 6))
         t = abs(t) * 5.0
-        plane_kernel.regular_surface_flow(sea.kernel_regular, hull._surfaces, x, y, psi, U, v,
-                                          t, flow)
+        hull.y[0], hull.y[1], hull.y[6], hull.y[7], hull.y[8] = x, U, y, v, psi
+        hull._t_hold = t
+        flow = hull._surface_flow()
         c, s = math.cos(psi), math.sin(psi)
         for (xs, depth), (v0, dv) in zip(hull.maneuvering.surfaces, flow):
-            u_lat, _, du_lat, _, _ = sea.kinematics(x + xs * c, -depth, t, U * c - v * s,
-                                                    y + xs * s, U * s + v * c,
-                                                    psi + 0.5 * math.pi)
+            u_lat, _, du_lat, _, _ = hull.sea.kinematics(x + xs * c, -depth, t, U * c - v * s,
+                                                         y + xs * s, U * s + v * c,
+                                                         psi + 0.5 * math.pi)
             assert (v0, dv) == (u_lat, du_lat)
 
 

@@ -46,7 +46,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from wavefoil_twin.core import hold_kernel, hull_kernel, plane_kernel
+from wavefoil_twin.core import hold_kernel, hull_kernel, plane_kernel, sea_kernel
 from wavefoil_twin.core.environment import GRAVITY_M_S2, WATER_DENSITY_KG_M3
 from wavefoil_twin.core.frames import exact_cos_sin
 from wavefoil_twin.core.lifting_surface import rudder_angle_after
@@ -501,13 +501,21 @@ class HullStepper:
     def _surface_flow(self) -> tuple[tuple[float, float], ...] | np.ndarray | None:
         """The lateral orbital velocity (+ port) and its rate at the struts and the rudder,
         at the step start: the keels and the rudder see the flow at their own positions
-        (a regular sea outside a crossfade: core/plane_kernel.py, into an (n, 2) array)."""
+        (outside a crossfade: core/plane_kernel.py and core/sea_kernel.py, into an (n, 2)
+        array)."""
         if self.sea.along(self.y[8]) and self._fade is None:
             return None
         x, U, _, _, _, _, y, v, psi, _ = self.y
-        if self._fade is None and self.sea.is_regular:
-            plane_kernel.regular_surface_flow(self.sea.kernel_regular, self._surfaces, x, y,
-                                              psi, U, v, self._t_hold, self._flow)
+        if self._fade is None:
+            sea = self.sea
+            if sea.is_regular:
+                plane_kernel.regular_surface_flow(sea.kernel_regular, self._surfaces, x, y,
+                                                  psi, U, v, self._t_hold, self._flow)
+            else:
+                sea_kernel.surface_flow(sea.kernel_irregular, sea.kernel_components,
+                                        sea.kernel_spectrum, sea.ramp(self._t_hold),
+                                        self._surfaces, x, y, psi, U, v, self._t_hold,
+                                        self._flow)
             return self._flow
         c, s = math.cos(psi), math.sin(psi)
         vx, vy, across = U * c - v * s, U * s + v * c, psi + 0.5 * math.pi

@@ -8,7 +8,7 @@ from typing import Iterable
 from wavefoil_twin.sweeps.runner import run_sweep
 from wavefoil_twin.sweeps.spec import load_sweep
 
-GOAL_SWEEP_WALL_S = 60.0
+GOAL_SWEEP_WALL_S = 10.0          # issue 17: Fig. 5.1 in under 10 s on 2 workers
 GOAL_SCALING = 1.7
 
 
