@@ -238,8 +238,6 @@ class HullStepper:
         # floats: the compiled step takes the state as a float64 tuple (a YAML 0 is an int)
         self.y = [0.0, float(u0), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, float(params.initial_yaw_rad), 0.0]
         self.delta = 0.0                    # rudder angle [rad], + turns to port
-        yaw0 = params.initial_yaw_rad
-        self._yaw_cache = (yaw0, math.cos(yaw0), math.sin(yaw0))
         self._set = (0.0, 0.0, 0.0)         # current's set: (t0, east, north) at t0 [s, m, m]
         self.current = params.current_m_s
         # the wind (ENU velocity of the air [m/s]) on the above-water profile, or None
@@ -249,7 +247,8 @@ class HullStepper:
         self._reflection: tuple = (None, None)     # (sea, R^2 per component and station)
         self._build_excitation(sea)
         # (t, (fz, my, fx), which foils are locked) of the previous step's foil inputs
-        self._previous: tuple[float, tuple[float, float, float], int] | None = None
+        # (valid, t, fz, my, fx, locked mask) of the previous step's foil inputs
+        self._previous = np.zeros(6)
         self._fade: tuple | None = None     # (old sea, old excitation, t0, duration)
         self._t_hold = 0.0                  # start time of the step being held
 
@@ -317,6 +316,8 @@ class HullStepper:
                            sea.sign * float(sea.omegas_rad_s[self._peak]))
         self._cos_mu = sea.sign * float(cb)
         self._hold_consts = self._kernel_consts(self.excitation)
+        self._kernel_tables = (self._hold_consts, self.strip.kernel_rows, self._theodorsen,
+                               self._levers, self._wave)
         # P3, P5, P1 (the hold kernel's, ``_phasor_rows``) and P2, P6, which do not depend on
         # the speed: once per excitation
         self._phasor_out = np.empty((5, sea.amplitudes_m.size), complex)
@@ -426,22 +427,25 @@ class HullStepper:
         consts[k.W_N], consts[k.W_GL], consts[k.W_UMIN] = self._wave_consts
         return consts
 
+    def _hold_args(self, inputs) -> tuple:
+        """``hull_kernel.packed_hold``'s arguments at the step start (core/hold_kernel.py's
+        tables and this excitation's, the state, the foils' inputs, the added resistance's
+        mode: Joosen's factor, or the sea's tabulated value in following seas)."""
+        exc = self.excitation
+        table, joosen = self._added_resistance_mode()
+        raw_table = float(self._table_added_resistance(self.y[1])) if table else math.nan
+        return (self._kernel_tables, (exc.kernel_diff, exc.kernel_comp, exc.kernel_edge),
+                tuple(self.y), self._accel, self._foil_values(inputs), joosen, raw_table,
+                self._phasor_rows, self._strut_buf, self._previous, self._t_hold, self._surge)
+
     def _hold_packed(self, inputs) -> tuple[tuple[float, ...], int]:
         """The step's constants as core/hull_kernel.py takes them (its ``held``: core/
         hold_kernel.hold's coefficients, the foil force sums and their slope, the added and
         the calm-water resistance, the heading), and the number of free struts, whose rows
         the hold kernel wrote into ``_strut_buf``; the phasors it wrote into ``_phasor_rows``."""
-        exc = self.excitation
-        table, joosen = self._added_resistance_mode()
-        minv, stiffness, damping, (fz, my, fx), raw, c_res, mask, n, clamped = hold_kernel.hold(
-            self._hold_consts, self.strip.kernel_rows, self._theodorsen, self._levers,
-            self._wave, exc.kernel_diff, exc.kernel_comp, exc.kernel_edge, tuple(self.y),
-            self._accel, self._foil_values(inputs), joosen, self._phasor_rows, self._strut_buf)
+        held, n, clamped = hull_kernel.packed_hold(*self._hold_args(inputs))
         self.strip.clamped_count += clamped
-        if table:
-            raw = float(self._table_added_resistance(self.y[1]))
-        return (*minv, *stiffness, *damping, fz, my, fx, raw, c_res, self._t_hold,
-                *self._force_slope(fz, my, fx, mask), *self._yaw_cs(), *self._surge), n
+        return held, n
 
     def _hold(self, inputs) -> _Held:
         """What the step holds for the kernels (``_Held``): ``_hold_packed`` and the
@@ -542,13 +546,6 @@ class HullStepper:
         r2 = self.sea.ramp(self._t_hold) ** 2
         return fy * r2, nz * r2
 
-    def _yaw_cs(self) -> tuple[float, float, float]:
-        """(yaw, cos, sin) of the yaw at the step start, kept while the heading holds."""
-        yaw = self.y[8]
-        if yaw != self._yaw_cache[0]:
-            self._yaw_cache = (yaw, math.cos(yaw), math.sin(yaw))
-        return self._yaw_cache
-
     @staticmethod
     def _phasors(excitation: Excitation, U) -> tuple:
         """(P3, P5, P1, P2, P6) of ``excitation`` at speed U; P2, P6 None in head or following
@@ -569,20 +566,6 @@ class HullStepper:
             old = Excitation(self.strip, old_sea, yaw_rad=yaw,
                              froude_krylov_exponent=self.p.froude_krylov_exponent)
             self._fade = (old_sea, old, t0, duration)
-
-    def _force_slope(self, fz: float, my: float, fx: float,
-                     locked: int) -> tuple[float, float, float]:
-        """Rates of the foil force sums from this step's and the last step's inputs; zero at
-        the start and when a foil's heave locked or freed (a locked foil's force_z leaves its
-        inertia to the mass matrix, a free one's is the whole strut force); ``locked``: the
-        locked foils' bit mask."""
-        t, previous = self._t_hold, self._previous
-        self._previous = (t, (fz, my, fx), locked)
-        if previous is None or previous[2] != locked or not t > previous[0]:
-            return (0.0, 0.0, 0.0)
-        dt = t - previous[0]
-        (fz0, my0, fx0) = previous[1]
-        return ((fz - fz0) / dt, (my - my0) / dt, (fx - fx0) / dt)
 
     @staticmethod
     def _kernel_sea(sea: SeaState, phasors) -> tuple:
@@ -642,15 +625,13 @@ class HullStepper:
         t1 = t_s + dt_s
         sea = self.sea
         if self._rests():
-            # the kernels alone, without ``_Held``
-            packed, n = self._hold_packed(inputs)
-            y, d, f1 = hull_kernel.advance(packed, sea.kernel_sea, sea.kernel_components,
-                                           self._phasor_rows, self._strut_buf[:n], tuple(y),
-                                           t_s, h, self.substeps, t1)
+            # one kernel call, without ``_Held``
+            y, d, f1, raw, res, clamped = hull_kernel.rest_step(
+                *self._hold_args(inputs), sea.kernel_sea, sea.kernel_components, h,
+                self.substeps, t1)
+            self.strip.clamped_count += clamped
             self.y = list(y)
             self._accel = (d[3], d[5])
-            raw = packed[hull_kernel.RAW]
-            res = hold_kernel.calm_water_resistance(self._hold_consts, self._wave, y[1]) + raw
             return self._outputs(t1, (d[1], d[3], d[5], d[7], d[9]), (res, raw, f1))
         held = self._hold(inputs)
         if self._plane_at_rest(held):

@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from wavefoil_twin.core import hold_kernel
 from wavefoil_twin.core.jit_kernel import kernel
 
 # held: the indices of the packed step constants (HullStepper._kernel_held)
@@ -226,3 +227,57 @@ def advance(held, sea, comps, phasors, struts, y, t_s, h, nsub, t1):
         y = _rk4_combine(y, h6, k1, k2, k3, k4)
     d, f1 = rhs(*a, t1, y)
     return y, d, f1
+
+
+@kernel
+def force_slope(previous, t, fz, my, fx, locked):
+    """Rates of the foil force sums [N/s, N m/s, N/s] from this step's and the last step's
+    (``previous``: valid, t, fz, my, fx, locked mask, updated here); zero at the start and
+    when a foil's heave locked or freed (core/hull.py's module docstring: a locked foil's
+    force_z leaves its inertia to the mass matrix, a free one's is the whole strut force)."""
+    valid, t0, fz0, my0, fx0, locked0 = (previous[0], previous[1], previous[2], previous[3],
+                                         previous[4], previous[5])
+    previous[0], previous[1], previous[2], previous[3], previous[4], previous[5] = (
+        1.0, t, fz, my, fx, locked)
+    if valid == 0.0 or locked0 != locked or not t > t0:
+        return 0.0, 0.0, 0.0
+    dt = t - t0
+    return (fz - fz0) / dt, (my - my0) / dt, (fx - fx0) / dt
+
+
+@kernel
+def packed_hold(tables, per_excitation, y, accel, values, joosen, raw_table, phasors, struts,
+                previous, t_s, surge):
+    """The step's hold (hold_kernel.hold) packed as ``advance``'s ``held``, the force slope
+    and the heading's cos and sin added: (held, free struts, clamped). ``raw_table`` not NaN:
+    the sea's tabulated added resistance in place of Joosen's."""
+    consts, rows, theodorsen, levers, wave = tables
+    diff, comp, edge = per_excitation
+    minv, stiffness, damping, fzmyfx, raw, c_res, mask, n, clamped = hold_kernel.hold(
+        consts, rows, theodorsen, levers, wave, diff, comp, edge, y, accel, values, joosen,
+        phasors, struts)
+    fz, my, fx = fzmyfx
+    if raw_table == raw_table:
+        raw = raw_table
+    slope = force_slope(previous, t_s, fz, my, fx, float(mask))
+    yaw = y[8]
+    held = (minv + stiffness + damping + (fz, my, fx, raw, c_res, t_s) + slope
+            + (yaw, math.cos(yaw), math.sin(yaw)) + surge)
+    return held, n, clamped
+
+
+@kernel
+def rest_step(tables, per_excitation, y, accel, values, joosen, raw_table, phasors, struts,
+              previous, t_s, surge, sea, comps, h, nsub, t1):
+    """A whole step with the horizontal plane at rest: the hold (``packed_hold``), the RK4
+    substeps (``advance``) and the calm-water resistance at the step's end.
+
+    Returns (y, dy/dt at t1, surge force at t1 [N], R_AW [N], R [N], clamped).
+    """
+    held, n, clamped = packed_hold(tables, per_excitation, y, accel, values, joosen,
+                                   raw_table, phasors, struts, previous, t_s, surge)
+    y1, d, f1 = advance(held, sea, comps, phasors, struts[:n], y, t_s, h, nsub, t1)
+    raw = held[RAW]
+    res = hold_kernel.calm_water_resistance(tables[0], tables[4], y1[1]) + raw
+    return y1, d, f1, raw, res, clamped
+
