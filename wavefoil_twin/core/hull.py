@@ -246,7 +246,6 @@ class HullStepper:
         self._plane_tables()
         self._reflection: tuple = (None, None)     # (sea, R^2 per component and station)
         self._build_excitation(sea)
-        # (t, (fz, my, fx), which foils are locked) of the previous step's foil inputs
         # (valid, t, fz, my, fx, locked mask) of the previous step's foil inputs
         self._previous = np.zeros(6)
         self._fade: tuple | None = None     # (old sea, old excitation, t0, duration)
@@ -433,10 +432,11 @@ class HullStepper:
         mode: Joosen's factor, or the sea's tabulated value in following seas)."""
         exc = self.excitation
         table, joosen = self._added_resistance_mode()
-        raw_table = float(self._table_added_resistance(self.y[1])) if table else math.nan
+        raw_table = float(self._table_added_resistance(self.y[1])) if table else 0.0
         return (self._kernel_tables, (exc.kernel_diff, exc.kernel_comp, exc.kernel_edge),
-                tuple(self.y), self._accel, self._foil_values(inputs), joosen, raw_table,
-                self._phasor_rows, self._strut_buf, self._previous, self._t_hold, self._surge)
+                tuple(self.y), self._accel, self._foil_values(inputs), joosen, table,
+                raw_table, self._phasor_rows, self._strut_buf, self._previous, self._t_hold,
+                self._surge)
 
     def _hold_packed(self, inputs) -> tuple[tuple[float, ...], int]:
         """The step's constants as core/hull_kernel.py takes them (its ``held``: core/

@@ -12,7 +12,7 @@ is (cos, sin) of the phase, the phasor product's imaginary part p.real sin + p.i
 CPython and numpy multiply, and the irregular sea's component sum follows numpy's pairwise
 summation (``pairwise_sum``). Cached on disk (core/jit_kernel.py).
 
-Packed arguments: ``held`` (``HullStepper._hold_packed``), the sea's ``kernel_components``
+Packed arguments: ``held`` (``packed_hold``), the sea's ``kernel_components``
 (core/waves.py), the phasors of the step (rows P3, P5, P1) and the free struts as an (n, 9)
 array.
 """
@@ -100,10 +100,11 @@ def ramp(t, ramp_s):
 
 
 @kernel
-def component_phase(sea, comps, j, x, y, along, t):
-    """psi_j [rad] of component j of an irregular sea at (x, y), ``along`` = x cos a + y sin a
-    on a long-crested sea's axis (eq. 3.63-3.64; ``sea_forces``)."""
-    if sea[2] != 0.0:
+def component_phase(long_crested, comps, j, x, y, along, t):
+    """psi_j = k_j (x cos a_j + y sin a_j) - s omega_j t + phi_j [rad] of component j at
+    (x, y) (eq. 3.63-3.64, SeaState.phases), in a long-crested sea as k_j ``along`` with
+    ``along`` = x cos a + y sin a on its one axis."""
+    if long_crested:
         return comps[0, j] * along - comps[5, j] * t + comps[6, j]
     return comps[3, j] * x + comps[4, j] * y - comps[5, j] * t + comps[6, j]
 
@@ -133,7 +134,7 @@ def sea_forces(sea, comps, phasors, x, y, t, work, out):
     n = comps.shape[1]
     along = x * sea[3] + y * sea[4]
     for j in range(n):
-        psi = component_phase(sea, comps, j, x, y, along, t)
+        psi = component_phase(sea[2] != 0.0, comps, j, x, y, along, t)
         s, c = math.sin(psi), math.cos(psi)
         for i in range(m):
             work[i, j] = phasors[i, j].real * s + phasors[i, j].imag * c
@@ -213,8 +214,8 @@ def advance(held, sea, comps, phasors, struts, y, t_s, h, nsub, t1):
 
     Returns (y, dy/dt at t1, Froude-Krylov surge force at t1 [N]).
     """
-    work = np.empty((3, comps.shape[1]))
-    out = np.empty(3)
+    work = np.empty((phasors.shape[0], comps.shape[1]))
+    out = np.empty(phasors.shape[0])
     a = (held, sea, comps, phasors, struts, work, out)
     hh = 0.5 * h
     h6 = h / 6.0
@@ -246,18 +247,18 @@ def force_slope(previous, t, fz, my, fx, locked):
 
 
 @kernel
-def packed_hold(tables, per_excitation, y, accel, values, joosen, raw_table, phasors, struts,
-                previous, t_s, surge):
+def packed_hold(tables, per_excitation, y, accel, values, joosen, use_table, raw_table,
+                phasors, struts, previous, t_s, surge):
     """The step's hold (hold_kernel.hold) packed as ``advance``'s ``held``, the force slope
-    and the heading's cos and sin added: (held, free struts, clamped). ``raw_table`` not NaN:
-    the sea's tabulated added resistance in place of Joosen's."""
+    and the heading's cos and sin added: (held, free struts, clamped). ``use_table``: the
+    sea's tabulated added resistance ``raw_table`` [N] in place of Joosen's."""
     consts, rows, theodorsen, levers, wave = tables
     diff, comp, edge = per_excitation
     minv, stiffness, damping, fzmyfx, raw, c_res, mask, n, clamped = hold_kernel.hold(
         consts, rows, theodorsen, levers, wave, diff, comp, edge, y, accel, values, joosen,
         phasors, struts)
     fz, my, fx = fzmyfx
-    if raw_table == raw_table:
+    if use_table:
         raw = raw_table
     slope = force_slope(previous, t_s, fz, my, fx, float(mask))
     yaw = y[8]
@@ -267,15 +268,15 @@ def packed_hold(tables, per_excitation, y, accel, values, joosen, raw_table, pha
 
 
 @kernel
-def rest_step(tables, per_excitation, y, accel, values, joosen, raw_table, phasors, struts,
-              previous, t_s, surge, sea, comps, h, nsub, t1):
+def rest_step(tables, per_excitation, y, accel, values, joosen, use_table, raw_table, phasors,
+              struts, previous, t_s, surge, sea, comps, h, nsub, t1):
     """A whole step with the horizontal plane at rest: the hold (``packed_hold``), the RK4
     substeps (``advance``) and the calm-water resistance at the step's end.
 
     Returns (y, dy/dt at t1, surge force at t1 [N], R_AW [N], R [N], clamped).
     """
     held, n, clamped = packed_hold(tables, per_excitation, y, accel, values, joosen,
-                                   raw_table, phasors, struts, previous, t_s, surge)
+                                   use_table, raw_table, phasors, struts, previous, t_s, surge)
     y1, d, f1 = advance(held, sea, comps, phasors, struts[:n], y, t_s, h, nsub, t1)
     raw = held[RAW]
     res = hold_kernel.calm_water_resistance(tables[0], tables[4], y1[1]) + raw

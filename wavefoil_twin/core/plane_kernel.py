@@ -92,7 +92,9 @@ def _bisect_right(xs, x):
 
 @kernel
 def _partial_moments(xs, segs, cum, x0):
-    """The draft moments M_0..M_3 from the aft end to x0 (CrossFlowDrag._partial)."""
+    """The draft moments M_0..M_3 [m^(k+2)] from the aft end to x0 [m] inside the stations:
+    the moments up to the station before x0 plus the part of its segment (drafts linear
+    between the stations, CrossFlowDrag)."""
     i = min(_bisect_right(xs, x0) - 1, xs.shape[0] - 2)
     c, s = segs[i, 0], segs[i, 1]
     a = xs[i]
@@ -151,8 +153,9 @@ def maneuvering_loads(man, surf, xs, segs, cum, u, v, r, delta, has_flow, flow, 
 
 @kernel
 def wind_loads(man, step, U, v, cp, sp):
-    """(X [N], Y [N], N [N m]) of the apparent wind: the wind less the velocity over ground
-    (HullStepper._wind, windage.wind_loads)."""
+    """(X [N], Y [N], N [N m]) of the apparent wind in body axes: the wind less the velocity
+    over ground (through the water plus the current), at surge U and sway v [m/s] on a
+    heading of cos ``cp``, sin ``sp`` (windage.wind_loads)."""
     ae = step[WIND_E] - (U * cp - v * sp + step[CURRENT_E])
     an = step[WIND_N] - (U * sp + v * cp + step[CURRENT_N])
     ua, va = ae * cp + an * sp, an * cp - ae * sp
@@ -172,6 +175,8 @@ def regular_surface_flow(sea, surfaces, x, y, psi, U, v, t, flow):
         xs, depth = surfaces[i, 0], surfaces[i, 1]
         u_lat, _, du_lat, _, _ = regular_kinematics(sea, r, x + xs * c, -depth, t, vx,
                                                     y + xs * s, vy, across, 0.0)
+        # the crossfade's sum 0 + w u with w = 1 (HullStepper._surface_flow): the same
+        # doubles, -0.0 included
         flow[i, 0], flow[i, 1] = 0.0 + 1.0 * u_lat, 0.0 + 1.0 * du_lat
 
 
@@ -201,8 +206,14 @@ def wave_forces(seas, step, work, out, x, y, t):
 
 @kernel
 def rhs(held, seas, struts, work, out, man, surf, xs, segs, cum, step, flow, t, y):
-    """The state derivative at ``t`` (the hull's equations of motion) and the surge force at
-    ``t``: (dy/dt as a 10-tuple, Froude-Krylov surge force [N])."""
+    """The state derivative at ``t`` [s] and the surge force at ``t``: (dy/dt as a 10-tuple,
+    Froude-Krylov surge force [N]).
+
+    ``y`` = (x, U, eta3, eta3', eta5, eta5', y, v, psi, r) [m, m/s, m, m/s, rad, rad/s, m, m/s,
+    rad, rad/s]: surge, heave and pitch (eq. 3.2-3.3, 3.52-3.57) and the horizontal plane of
+    core/maneuvering.py, (m + a22) v' + a26 r' = Y - m u r, a26 v' + (Izz + a66) r' = N,
+    surge with + m v r.
+    """
     x, U, h, hd, q, qd, yy, v, psi, r = y
     f3, f5, f1, f2, f6 = wave_forces(seas, step, work, out, x, yy, t)
     tau = t - held[hk.T0]

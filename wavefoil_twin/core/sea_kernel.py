@@ -16,15 +16,14 @@ from __future__ import annotations
 
 import math
 
+from wavefoil_twin.core.hull_kernel import component_phase
 from wavefoil_twin.core.jit_kernel import kernel
 
 
 @kernel
 def phase(sea, comps, j, x, y, t):
-    """psi_j = k_j (x cos a_j + y sin a_j) - s omega_j t + phi_j [rad] (SeaState.phases)."""
-    if sea[1] != 0.0:
-        return comps[0, j] * (x * sea[2] + y * sea[3]) - comps[5, j] * t + comps[6, j]
-    return comps[3, j] * x + comps[4, j] * y - comps[5, j] * t + comps[6, j]
+    """psi_j [rad] of component j at (x, y, t) (hull_kernel.component_phase)."""
+    return component_phase(sea[1] != 0.0, comps, j, x, y, x * sea[2] + y * sea[3], t)
 
 
 @kernel
@@ -102,4 +101,6 @@ def surface_flow(sea, comps, spectrum, r, surfaces, x, y, psi, U, v, t, flow):
         xs, depth = surfaces[i, 0], surfaces[i, 1]
         u_lat, _, du_lat, _, _ = kinematics(sea, comps, spectrum, r, x + xs * c, -depth, t, vx,
                                             y + xs * s, vy, across, 0.0, False)
+        # the crossfade's sum 0 + w u with w = 1 (HullStepper._surface_flow): the same
+        # doubles, -0.0 included
         flow[i, 0], flow[i, 1] = 0.0 + 1.0 * u_lat, 0.0 + 1.0 * du_lat
