@@ -64,7 +64,8 @@ and only the ledger is integrated.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+import operator
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -84,10 +85,6 @@ _OUTPUT_QUANTITIES = (
     'conversion_loss_j', 'friction_loss_j', 'magnetic_energy_j', 'damping_clipped',
 )
 
-_SQRT3_2 = pto_kernel.SQRT3_2
-_MAX_STIFF_PRODUCT = 2.0          # dt_sub * (R_i + R_L) / L_i
-_MAX_PHASE_ADVANCE_RAD = 0.5      # electrical angle per substep
-_MAX_ACCURACY_SUBSTEPS = 1000     # cap for the phase-advance criterion only
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -314,12 +311,21 @@ class PtoStepper:
         self.input_signals = (self._in_h, self._in_v, self._in_a, self._in_cmd)
         self._prefix = f'pto.{foil_id}.'
         self.output_signals = tuple(self._prefix + q for q in _OUTPUT_QUANTITIES)
+        self._pick_inputs = operator.itemgetter(*self.input_signals)
+        self._template = dict.fromkeys(self.output_signals, 0.0)   # the outputs' dict, copied
         self.substeps_used = 0          # diagnostics: RK4 substeps of the last macro step
-        self._currents = [0.0, 0.0, 0.0]
+        self._currents = (0.0, 0.0, 0.0)
         # cumulative W_mech, E_load, E_cu, E_conv, E_fric
-        self._ledger = [0.0, 0.0, 0.0, 0.0, 0.0]
+        self._ledger = (0.0, 0.0, 0.0, 0.0, 0.0)
         self._clipped = 0
         self._rest: tuple[float, dict] | None = None    # (command, outputs) while at rest
+        p = params
+        self._generator = tuple(float(x) for x in (
+            2.0 * math.pi / p.pole_width_m, p.emf_constant_v_s_per_m, p.internal_resistance_ohm,
+            p.inductance_h, p.generator_efficiency, p.friction_damping_n_s_m,
+            1.0 / p.generator_efficiency - 1.0, 1.5 * p.emf_constant_v_s_per_m ** 2,
+            p.load_resistance_ohm, p.min_load_resistance_ohm, p.max_load_resistance_ohm,
+            p.pole_width_m))
 
     def initial_outputs(self) -> dict[str, float]:
         """All zeros except damping and load resistance at the configured load."""
@@ -331,47 +337,29 @@ class PtoStepper:
         out[self._prefix + 'load_resistance_ohm'] = p.load_resistance_ohm
         return out
 
-    def _substep_count(self, dt_s: float, r_total: float, v0: float, a0: float) -> int:
-        p = self.params
-        n = self.substeps
-        if p.inductance_h > 0.0:
-            n = max(n, math.ceil(dt_s * r_total / (p.inductance_h * _MAX_STIFF_PRODUCT)))
-        v_max = max(abs(v0), abs(v0 + a0 * dt_s))     # v is linear in tau: extremes at ends
-        angle = 2.0 * math.pi * v_max * dt_s / p.pole_width_m
-        n_acc = min(math.ceil(angle / _MAX_PHASE_ADVANCE_RAD), _MAX_ACCURACY_SUBSTEPS)
-        return max(n, n_acc)
-
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
-        """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` (step n-1 outputs) held;
-        the RK4 substeps run in the compiled kernel core/pto_kernel.py."""
+        """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` (step n-1 outputs) held.
+
+        The damping realisation, the substep count, the RK4 substeps of the three phase
+        circuits and the ledger (eq. 3.65-3.67) and the output values are the compiled kernel
+        core/pto_kernel.step; here are the inputs, the locked foil's shortcut and the state.
+        """
         h0, v0, a0, cmd = self._read_inputs(t_s, dt_s, inputs)   # cmd NaN: configured load
         # a locked foil (no relative motion, no current) leaves the circuit and the ledger as
         # they are: the previous outputs hold exactly
-        at_rest = v0 == 0.0 and a0 == 0.0 and not any(self._currents)
+        currents = self._currents
+        at_rest = v0 == 0.0 and a0 == 0.0 and not any(currents)
         if at_rest and self._rest is not None and same_command(self._rest[0], cmd):
             self.substeps_used = 0
-            return dict(self._rest[1])
-        r_load, clipped = _realise_damping(self.params, cmd)
-        n_clipped = self._clipped + (1 if clipped else 0)
-        kinematics, circuit, y = self._electrics(r_load, h0, v0, a0)
-        r_tot = self.params.internal_resistance_ohm + r_load
-        n = 0 if at_rest else self._substep_count(dt_s, r_tot, v0, a0)
+            return self._rest[1].copy()
+        n, clipped, currents, ledger, n_clipped, values = pto_kernel.step(
+            self._generator, cmd, h0, v0, a0, currents, self._ledger, self._clipped,
+            self.substeps, dt_s, at_rest)
+        out = self._template.copy()
+        out.update(zip(self.output_signals, values))
+        self._rest = (cmd, out.copy()) if at_rest and not clipped else None
         self.substeps_used = n
-        if n > 0:
-            y = pto_kernel.advance(circuit, h0, v0, a0, y, n, dt_s)
-        end = kinematics(dt_s)
-        if self.params.inductance_h > 0.0:
-            currents = y[:3]
-        else:
-            currents = _resistive_currents(self.params.emf_constant_v_s_per_m, r_tot, end)
-        increments = y[3:]
-        ledger = [total + inc for total, inc in zip(self._ledger, increments)]
-        out = self._outputs(r_load, end, currents, ledger, n_clipped)
-        check_finite(self.name, t_s + dt_s, out)
-        self._rest = (cmd, dict(out)) if at_rest and not clipped else None
-        self._currents = [float(x) for x in currents]
-        self._ledger = ledger
-        self._clipped = n_clipped
+        self._currents, self._ledger, self._clipped = currents, ledger, n_clipped
         return out
 
     def _read_inputs(self, t_s: float, dt_s: float,
@@ -382,91 +370,8 @@ class PtoStepper:
         """
         if not (dt_s > 0.0 and math.isfinite(dt_s)):
             raise TwinConfigError(f'{self.name}: dt_s must be finite and > 0, got {dt_s!r}')
-        h0 = float(inputs[self._in_h])
-        v0 = float(inputs[self._in_v])
-        a0 = float(inputs[self._in_a])
-        check_finite(self.name, t_s, {self._in_h: h0, self._in_v: v0, self._in_a: a0})
-        return h0, v0, a0, float(inputs[self._in_cmd])
-
-    def _electrics(self, r_load: float, h0: float, v0: float, a0: float):
-        """The step's circuit: phase kinematics, the packed circuit and the initial state.
-
-        The relative heave is extrapolated from the held inputs, ``h(tau) = h + v tau +
-        a tau^2 / 2``; the phase EMF is ``e_c v cos(2 pi h / w_p - delta_p)`` (eq. 3.65) and
-        each phase is an R-L circuit (eq. 3.66), algebraic when ``inductance_h = 0``. The
-        state is the three currents followed by the ledger increments of the step: W_mech,
-        E_load, E_cu, E_conv, E_fric (core/pto_kernel.py integrates it).
-
-        Returns
-        -------
-        kinematics : callable
-            ``tau -> (cos_u, cos_v, cos_w, v)``: the commutation factors and h_e' [m/s].
-        circuit : tuple of float
-            ``pto_kernel.advance``'s ``c``.
-        y0 : tuple of float
-            The state at the start of the step (currents 0 without inductance).
-        """
-        p = self.params
-        k = 2.0 * math.pi / p.pole_width_m
-        r_i = p.internal_resistance_ohm
-        eta = p.generator_efficiency
-        circuit = tuple(float(x) for x in (
-            k, p.emf_constant_v_s_per_m, r_i, r_i + r_load, p.inductance_h, eta,
-            p.friction_damping_n_s_m, 1.0 / eta - 1.0, r_load))
-
-        def kinematics(tau: float) -> tuple[float, float, float, float]:
-            theta = k * (h0 + tau * (v0 + 0.5 * a0 * tau))
-            c, s = math.cos(theta), math.sin(theta)
-            return c, -0.5 * c + _SQRT3_2 * s, -0.5 * c - _SQRT3_2 * s, v0 + a0 * tau
-
-        currents = tuple(self._currents) if p.inductance_h > 0.0 else (0.0, 0.0, 0.0)
-        return kinematics, circuit, currents + (0.0,) * 5
-
-    def _outputs(self, r_load: float, end: tuple[float, float, float, float],
-                 currents: Sequence[float], ledger: Sequence[float],
-                 n_clipped: int) -> dict[str, float]:
-        """The output signals at the end of the step.
-
-        Generator force in the current form ``F = -sum(k_p i_p) / eta_g`` (module doc), load
-        power and phase voltages from ``R_L`` (eq. 3.67), the EMFs (eq. 3.65), the cumulative
-        ledger and the magnetic energy ``L_i sum i^2 / 2``.
-        """
-        p = self.params
-        e_c, eta = p.emf_constant_v_s_per_m, p.generator_efficiency
-        cu, cv, cw, v = end
-        iu, iv, iw = currents
-        sq = iu * iu + iv * iv + iw * iw
-        ecv = e_c * v
-        c_gen = equivalent_damping_n_s_m(p, r_load)
-        q = self._prefix
-        return {
-            q + 'damping_n_s_m': p.friction_damping_n_s_m + c_gen,
-            q + 'generator_damping_n_s_m': c_gen,
-            q + 'load_resistance_ohm': r_load,
-            q + 'force_n': -e_c * (cu * iu + cv * iv + cw * iw) / eta,
-            q + 'power_w': r_load * sq,
-            q + 'current_u_a': iu,
-            q + 'current_v_a': iv,
-            q + 'current_w_a': iw,
-            q + 'voltage_u_v': r_load * iu,
-            q + 'voltage_v_v': r_load * iv,
-            q + 'voltage_w_v': r_load * iw,
-            q + 'emf_u_v': ecv * cu,
-            q + 'emf_v_v': ecv * cv,
-            q + 'emf_w_v': ecv * cw,
-            q + 'energy_j': ledger[1],
-            q + 'mechanical_work_j': ledger[0],
-            q + 'copper_loss_j': ledger[2],
-            q + 'conversion_loss_j': ledger[3],
-            q + 'friction_loss_j': ledger[4],
-            q + 'magnetic_energy_j': 0.5 * p.inductance_h * sq,
-            q + 'damping_clipped': float(n_clipped),
-        }
-
-
-def _resistive_currents(e_c: float, r_tot: float,
-                        end: tuple[float, float, float, float]) -> list[float]:
-    """Phase currents [A] of the resistive limit, ``i_p = e_p / (R_i + R_L)``."""
-    cu, cv, cw, v = end
-    g = e_c * v / r_tot
-    return [g * cu, g * cv, g * cw]
+        h0, v0, a0, cmd = self._pick_inputs(inputs)
+        h0, v0, a0, cmd = float(h0), float(v0), float(a0), float(cmd)
+        if not math.isfinite(h0 + v0 + a0):
+            check_finite(self.name, t_s, {self._in_h: h0, self._in_v: v0, self._in_a: a0})
+        return h0, v0, a0, cmd

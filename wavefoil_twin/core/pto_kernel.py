@@ -1,15 +1,17 @@
-"""Compiled RK4 substeps of the PMTLG power take-off (core/pto.py), one call per macro step.
+"""Compiled macro step of the PMTLG power take-off (core/pto.py), one call per macro step.
 
-``PtoStepper.step`` keeps the damping realisation, the substep count, the ledger and the
-signals, and calls ``advance`` for the substeps of the three phase circuits (eq. 3.65-3.66) and
-the ledger's rates over the step. The state is always (i_u, i_v, i_w, W_mech, E_load, E_cu,
-E_conv, E_fric): without inductance the currents are algebraic (i_p = e_p / (R_i + R_L)), their
-derivatives zero and the three entries stay 0. Same expressions, in the same order, as the
-interpreted model (numba without fastmath, the same libm sin and cos); cached on disk
-(core/jit_kernel.py).
+``PtoStepper.step`` keeps the inputs, the locked foil's shortcut and the signals' names, and
+calls ``step``: the damping realisation, the substep count, ``advance`` for the RK4 substeps of
+the three phase circuits (eq. 3.65-3.66) and the ledger's rates, then the currents, the ledger
+and the output values at the step's end. The RK4 state is always (i_u, i_v, i_w, W_mech,
+E_load, E_cu, E_conv, E_fric): without inductance the currents are algebraic
+(i_p = e_p / (R_i + R_L)), their derivatives zero and the three entries stay 0. The
+expressions are core/pto.py's (``_realise_damping``, ``equivalent_damping_n_s_m``, the module
+doc's force and ledger), in the same order, so numba without fastmath and with the same libm
+sin and cos gives the doubles CPython gives; cached on disk (core/jit_kernel.py).
 
 ``c`` packs the step's circuit: (2 pi / w_p, e_c, R_i, R_i + R_L, L_i, eta_g, c_f,
-1/eta_g - 1, R_L), SI units.
+1/eta_g - 1, R_L), SI units; ``g`` the generator, once at build time (``GENERATOR``).
 """
 from __future__ import annotations
 
@@ -18,6 +20,14 @@ import math
 from wavefoil_twin.core.jit_kernel import kernel
 
 SQRT3_2 = math.sqrt(3.0) / 2.0
+MAX_STIFF_PRODUCT = 2.0          # dt_sub * (R_i + R_L) / L_i
+MAX_PHASE_ADVANCE_RAD = 0.5      # electrical angle per substep
+MAX_ACCURACY_SUBSTEPS = 1000     # cap for the phase-advance criterion only
+# ``g``, the generator's constants in this order (core/pto.PtoStepper packs it), SI units:
+# 2 pi / w_p, e_c, R_i, L_i, eta_g, c_f, 1/eta_g - 1, 1.5 e_c^2, the configured R_L, R_L min,
+# R_L max, w_p
+GENERATOR = ('k', 'e_c', 'r_i', 'ind', 'eta', 'c_f', 'conv', 'c15', 'r_config', 'r_min', 'r_max',
+             'pole_width')
 
 
 @kernel
@@ -78,3 +88,79 @@ def advance(c, h0, v0, a0, y, n, dt):
              y[6] + h6 * (k1[6] + 2.0 * k2[6] + 2.0 * k3[6] + k4[6]),
              y[7] + h6 * (k1[7] + 2.0 * k2[7] + 2.0 * k3[7] + k4[7]))
     return y
+
+
+@kernel
+def realise_damping(g, cmd):
+    """(R_L [ohm], clipped) for a generator damping command ``cmd`` [N s/m] (core/pto.py
+    ``_realise_damping``, the same expressions): NaN the configured load, clipped to the
+    load limits."""
+    r_i, eta, c15, r_config, r_min, r_max = g[2], g[4], g[7], g[8], g[9], g[10]
+    if math.isnan(cmd):
+        return r_config, False
+    if cmd <= 0.0:
+        return r_max, True
+    raw = c15 / (eta * cmd) - r_i
+    if raw < r_min:
+        return r_min, True
+    if raw > r_max:
+        return r_max, True
+    return raw, False
+
+
+@kernel
+def substep_count(g, n_min, dt, r_tot, v0, a0):
+    """RK4 substeps of a step: at least ``n_min``, ``dt_sub (R_i + R_L) / L_i <= 2`` and at most
+    0.5 rad of electrical angle per substep (capped at 1000 for that criterion)."""
+    ind, pole_width = g[3], g[11]
+    n = n_min
+    if ind > 0.0:
+        n = max(n, int(math.ceil(dt * r_tot / (ind * MAX_STIFF_PRODUCT))))
+    v_max = max(abs(v0), abs(v0 + a0 * dt))     # v is linear in tau: extremes at ends
+    angle = 2.0 * math.pi * v_max * dt / pole_width
+    x = angle / MAX_PHASE_ADVANCE_RAD
+    n_acc = MAX_ACCURACY_SUBSTEPS if x > MAX_ACCURACY_SUBSTEPS else int(math.ceil(x))
+    return max(n, n_acc)
+
+
+@kernel
+def step(g, cmd, h0, v0, a0, currents, ledger, n_clipped, n_min, dt, at_rest):
+    """One macro step of PtoStepper.step from the held relative heave ``h0`` [m], rate ``v0``
+    [m/s] and acceleration ``a0`` [m/s^2], the damping command ``cmd`` (NaN: none), the phase
+    currents (3) and the ledger (5) at the step's start and the count of clipped steps.
+
+    ``at_rest``: no relative motion and no current; no substeps then. Returns (substeps,
+    clipped, currents, ledger, count of clipped steps, the 21 output values in
+    PtoStepper.output_signals order), the outputs as core/pto.py's module doc gives them:
+    the force in the current form ``-e_c sum(k_p i_p) / eta_g``, load power and phase voltages
+    from R_L (eq. 3.67), the EMFs (eq. 3.65), the ledger and the magnetic energy.
+    """
+    k, e_c, r_i, ind, eta, c_f, conv, c15 = g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7]
+    r_load, clipped = realise_damping(g, cmd)
+    if clipped:
+        n_clipped += 1
+    r_tot = r_i + r_load
+    y = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    if ind > 0.0:
+        y = (currents[0], currents[1], currents[2], 0.0, 0.0, 0.0, 0.0, 0.0)
+    n = 0 if at_rest else substep_count(g, n_min, dt, r_tot, v0, a0)
+    if n > 0:
+        y = advance((k, e_c, r_i, r_tot, ind, eta, c_f, conv, r_load), h0, v0, a0, y, n, dt)
+    theta = k * (h0 + dt * (v0 + 0.5 * a0 * dt))
+    cu, sn = math.cos(theta), math.sin(theta)
+    cv, cw, v = -0.5 * cu + SQRT3_2 * sn, -0.5 * cu - SQRT3_2 * sn, v0 + a0 * dt
+    if ind > 0.0:
+        iu, iv, iw = y[0], y[1], y[2]
+    else:
+        gain = e_c * v / r_tot
+        iu, iv, iw = gain * cu, gain * cv, gain * cw
+    led = (ledger[0] + y[3], ledger[1] + y[4], ledger[2] + y[5], ledger[3] + y[6],
+           ledger[4] + y[7])
+    sq = iu * iu + iv * iv + iw * iw
+    ecv = e_c * v
+    c_gen = c15 / (eta * (r_i + r_load))
+    out = (c_f + c_gen, c_gen, r_load, -e_c * (cu * iu + cv * iv + cw * iw) / eta,
+           r_load * sq, iu, iv, iw, r_load * iu, r_load * iv, r_load * iw,
+           ecv * cu, ecv * cv, ecv * cw, led[1], led[0], led[2], led[3], led[4],
+           0.5 * ind * sq, float(n_clipped))
+    return n, clipped, (iu, iv, iw), led, n_clipped, out

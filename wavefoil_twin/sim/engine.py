@@ -6,7 +6,9 @@ engine is the graph's reference: same steppers, same inputs, same floats.
 """
 from __future__ import annotations
 
+import math
 import operator
+import struct
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping, Sequence
 
@@ -56,6 +58,9 @@ class RowStore:
     of the rows kept, counted in rows given, the first (t = 0) always kept. The newest row is
     kept too, so a series always ends at the run's last step. Memory stays below about
     ``keep_rows`` rows plus one block, whatever the run's length.
+
+    A row goes into its block with one ``struct`` call straight into the block's memory
+    (cheaper than a numpy row assignment).
     """
 
     def __init__(self, names: Sequence[str], keep_rows: int = KEEP_ROWS,
@@ -68,32 +73,43 @@ class RowStore:
         self._times: list[np.ndarray] = []
         self._blocks: list[np.ndarray] = []
         self._k = 0                             # rows used of the newest block
+        self._room = 0                          # rows the newest block holds
         self._kept = 0
         self._last: tuple[float, tuple] | None = None
+        self._row = struct.Struct(f'{len(self.names)}d')    # native doubles: a row's bytes
+        self._bytes: memoryview | None = None   # the newest block's memory
 
     def append(self, t_s: float, row: Sequence[float]) -> None:
         """One row (``row`` in the order of ``names``) at time ``t_s`` [s]."""
-        given, self.given = self.given, self.given + 1
+        given = self.given
+        self.given = given + 1
         if given % self.stride:
             self._last = (t_s, tuple(row))
             return
         self._last = None
-        if not self._blocks or self._k == self._times[-1].size:
-            self._times.append(np.empty(self.chunk_rows))
-            self._blocks.append(np.empty((self.chunk_rows, len(self.names))))
-            self._k = 0
-        self._times[-1][self._k] = t_s
-        self._blocks[-1][self._k] = row
-        self._k += 1
+        k = self._k
+        if k == self._room:
+            self._open_block()
+            k = 0
+        self._times[-1][k] = t_s
+        self._row.pack_into(self._bytes, k * self._row.size, *row)
+        self._k = k + 1
         self._kept += 1
         if self._kept >= self.keep_rows:
             self._thin()
+
+    def _open_block(self) -> None:
+        self._times.append(np.empty(self.chunk_rows))
+        self._blocks.append(np.empty((self.chunk_rows, len(self.names))))
+        self._bytes = memoryview(self._blocks[-1]).cast('B')
+        self._k, self._room = 0, self.chunk_rows
 
     def _thin(self) -> None:
         """Keep every other row kept so far (the rows given at multiples of 2 x stride)."""
         t, v = self._arrays()
         self._times, self._blocks = [t[::2].copy()], [v[::2].copy()]
-        self._kept = self._k = self._times[0].size     # full: the next row opens a block
+        self._kept = self._k = self._room = self._times[0].size   # full: the next row opens one
+        self._bytes = None
         self.stride *= 2
 
     def _arrays(self) -> tuple[np.ndarray, np.ndarray]:
@@ -132,14 +148,72 @@ def merged_initial(steppers: Sequence[Stepper]) -> dict[str, float]:
     return signals
 
 
+class OutputCheck:
+    """One finiteness test over all the outputs of a macro step (stepper.check_finite's rule).
+
+    Every output a stepper declares and does not list in ``optional_signals`` is summed in one
+    C call (any inf or NaN makes the sum non-finite); the optional ones may be NaN but not
+    infinite. Only when that fails, or a step's outputs are not the declared ones, are the
+    steppers' outputs checked one by one (``check_outputs``), which names the first stepper
+    and key that failed, as a check after each stepper would.
+    """
+
+    def __init__(self, steppers: Sequence[Stepper]):
+        optional = {name for s in steppers for name in getattr(s, 'optional_signals', ())}
+        names = [name for s in steppers for name in s.output_signals]
+        self.size = len(names)
+        self._required = _picker([n for n in names if n not in optional])
+        self._optional = _picker([n for n in names if n in optional])
+
+    def passes(self, signals: Mapping[str, float]) -> bool:
+        """Whether ``signals`` holds exactly the declared outputs, all finite where required
+        and not infinite where optional."""
+        if len(signals) != self.size:
+            return False
+        try:
+            total = sum(self._required(signals))
+            optional = self._optional(signals)
+        except KeyError:
+            return False
+        return math.isfinite(total) and not any(map(math.isinf, optional))
+
+
+def _picker(names: Sequence[str]) -> Callable[[Mapping[str, float]], tuple]:
+    """``signals -> tuple of signals[name]``, one C call (itemgetter gives a scalar for one)."""
+    if len(names) > 1:
+        return operator.itemgetter(*names)
+    return lambda signals: tuple(signals[name] for name in names)
+
+
+def check_each(steppers: Sequence[Stepper], t_s: float,
+               outputs: Sequence[Mapping[str, float]]) -> None:
+    """check_outputs on each stepper's outputs at ``t_s`` in order: the first failure raises."""
+    for s, out in zip(steppers, outputs):
+        check_outputs(s, t_s, out)
+
+
 def step_all(steppers: Sequence[Stepper], t_s: float, dt_s: float,
-             signals: Mapping[str, float]) -> dict[str, float]:
-    """One Jacobi macro step: each stepper sees only the previous step's signals."""
+             signals: Mapping[str, float], check: OutputCheck | None = None) -> dict[str, float]:
+    """One Jacobi macro step: each stepper sees only the previous step's signals.
+
+    The outputs are checked finite once for the whole step (``OutputCheck``; built here when
+    not given). A stepper that raises while an earlier one's outputs are non-finite reports
+    the earlier one, as checking after every stepper would.
+    """
+    if check is None:
+        check = OutputCheck(steppers)
     new: dict[str, float] = {}
-    for s in steppers:
-        out = s.step(t_s, dt_s, signals)
-        check_outputs(s, t_s + dt_s, out)
-        new.update(out)
+    outputs = []
+    try:
+        for s in steppers:
+            out = s.step(t_s, dt_s, signals)
+            outputs.append(out)
+            new.update(out)
+    except Exception:
+        check_each(steppers, t_s + dt_s, outputs)
+        raise
+    if not check.passes(new):
+        check_each(steppers, t_s + dt_s, outputs)
     return new
 
 
@@ -155,6 +229,7 @@ class JacobiLoop:
         self.dt_s = dt_s
         self.n = 0
         self.signals = merged_initial(self.steppers)
+        self._check = OutputCheck(self.steppers)
 
     def advance(self, n_steps: int, *, before_step: Callable[[int, float], None] | None = None,
                 after_step: Callable[[int, dict], None] | None = None,
@@ -165,7 +240,7 @@ class JacobiLoop:
         ``after_step(n, signals)`` after it; ``stop()`` true ends the loop before a step.
         On failure ``n`` and ``signals`` stay those of the last good step.
         """
-        steppers, dt_s = self.steppers, self.dt_s
+        steppers, dt_s, check = self.steppers, self.dt_s, self._check
         for n in range(self.n + 1, self.n + n_steps + 1):
             if stop is not None and stop():
                 return None
@@ -173,7 +248,7 @@ class JacobiLoop:
             if before_step is not None:
                 before_step(n, t_prev)
             try:
-                signals = step_all(steppers, t_prev, dt_s, self.signals)
+                signals = step_all(steppers, t_prev, dt_s, self.signals, check)
             except (ArithmeticError, RuntimeError, ValueError) as exc:
                 return str(exc)
             self.signals, self.n = signals, n
