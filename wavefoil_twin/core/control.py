@@ -42,9 +42,20 @@ __all__ = ['MODES', 'ControlParams', 'ControlStepper', 'mode_code', 'mode_name',
            'validate_command']
 
 
+# the signal names and mode codes the step uses, looked up once
+_MODE, _LOCK, _DAMPING, _SETPOINT, _RUDDER = (CONTROL.mode, CONTROL.heave_lock,
+                                              CONTROL.pto_damping_n_s_m,
+                                              CONTROL.speed_setpoint_m_s,
+                                              CONTROL.rudder_angle_rad)
+_SPEED = HULL.surge_speed_m_s
+
+
 def mode_code(mode: str) -> float:
     """The float the ``control.mode`` signal carries for ``mode``: its index in MODES."""
     return float(MODES.index(mode))
+
+
+_MODE_CODES = {mode: mode_code(mode) for mode in MODES}
 
 
 def mode_name(code: float) -> str:
@@ -173,17 +184,17 @@ class ControlStepper:
     def _setpoint(self) -> float | None:
         return self._helm_speed if self._helm_speed is not None else self.speed_setpoint
 
-    def _outputs(self) -> dict[str, float]:
-        mode = self._mode
+    def _outputs(self, mode: str | None = None) -> dict[str, float]:
+        """The output signals; ``mode``: the mode in force when the caller has it."""
+        if mode is None:
+            mode = self._mode
         hybrid = mode == 'hybrid'
         setpoint = self._setpoint
-        return {CONTROL.mode: mode_code(mode),
-                CONTROL.heave_lock: self.lock,
-                CONTROL.pto_damping_n_s_m: self.damping if hybrid else math.nan,
-                CONTROL.speed_setpoint_m_s: setpoint if hybrid and setpoint is not None
-                else math.nan,
-                CONTROL.rudder_angle_rad: self.rudder if self._helm_rudder is None
-                else self._helm_rudder}
+        return {_MODE: _MODE_CODES[mode],
+                _LOCK: self.lock,
+                _DAMPING: self.damping if hybrid else math.nan,
+                _SETPOINT: setpoint if hybrid and setpoint is not None else math.nan,
+                _RUDDER: self.rudder if self._helm_rudder is None else self._helm_rudder}
 
     def initial_outputs(self) -> dict[str, float]:
         return self._outputs()
@@ -208,20 +219,21 @@ class ControlStepper:
         self._t = t_s + dt_s
         if p.follow_helm:
             self._follow_helm(inputs)
-        target_lock = 1.0 if self._mode == 'propulsion' else 0.0
+        mode = self._mode
+        target_lock = 1.0 if mode == 'propulsion' else 0.0
         ramp = dt_s / p.transition_s
         self.lock = min(max(target_lock, self.lock - ramp), self.lock + ramp)
         # the speed filter runs in every mode, so a speed hold starts from the mean speed
         # (backward Euler: stable for any dt)
-        speed = inputs[HULL.surge_speed_m_s]
+        speed = inputs[_SPEED]
         if self._speed is None:
             self._speed = speed
         self._speed += (speed - self._speed) * dt_s / (p.speed_filter_s + dt_s)
-        if self._mode == 'hybrid':
+        if mode == 'hybrid':
             target = self._damping_target(dt_s)
             rate = p.damping_rate_n_s_m_per_s * dt_s
             self.damping = min(max(target, self.damping - rate), self.damping + rate)
-        return self._outputs()
+        return self._outputs(mode)
 
     def _damping_target(self, dt_s: float) -> float:
         p = self.p

@@ -323,6 +323,8 @@ class FoilStepper:
         self._pick_inputs = operator.itemgetter(
             *(key for key in self.input_signals if key != self._elevation_key))
         self._half_chord = 0.5 * params.chord_m
+        self._chord = params.chord_m
+        self._template = dict.fromkeys(self._keys, 0.0)    # the outputs' dict, copied per step
         self.substeps = substeps
         self.y = [0.0, 0.0, 0.0, 0.0]
         self.locked = True
@@ -430,25 +432,29 @@ class FoilStepper:
         y = self.y
         if lock >= 1.0:
             y = [y[0], y[1], 0.0, 0.0]
-        self._set_surface(self._immersion_at_start(y, inputs), values[0])
+        self._set_surface(self._immersion_at_start(y, values, inputs[self._elevation_key]),
+                          values[0])
         surface = self._surface
         y, out = foil_kernel.step(
             self._kstep, self._theodorsen, values, lock,
             _NO_SURFACE if surface is None else tuple(surface), surface is not None,
             self._lift_on_chord, self.pitch_rigid, STALL_ANGLE_RAD, VENTILATION_RAMP_RAD,
-            tuple(y), self.substeps, dt_s, self.p.chord_m, self._immersion, self._phi)
+            tuple(y), self.substeps, dt_s, self._chord, self._immersion, self._phi)
         self.y = list(y)
-        return dict(zip(self._keys, out))
+        signals = self._template.copy()       # a copy of a dict of the same keys: no resizing
+        signals.update(zip(self._keys, out))
+        return signals
 
-    def _immersion_at_start(self, y, inputs: Mapping[str, float]) -> float:
+    def _immersion_at_start(self, y, values, elevation_m: float) -> float:
         """Depth of the quarter chord below the local surface at the step start [m].
 
-        The elevation is the wave stepper's above the pivot's x (the quarter chord lies within
-        a chord of it, a small part of a wavelength); the quarter chord's height is the
-        pivot's (eq. 3.27, plus h_e) and the chord's tilt, + up: q_arm sin(beta).
+        ``values``: the picked inputs (hull heave and pitch among them); ``elevation_m``: the
+        wave stepper's elevation above the pivot's x (the quarter chord lies within a chord of
+        it, a small part of a wavelength). The quarter chord's height is the pivot's (eq. 3.27,
+        plus h_e) and the chord's tilt, + up: q_arm sin(beta).
         """
         k = self._k
-        q0 = inputs['hull.pitch_rad']
-        z_qc = (inputs['hull.heave_m'] - k[11] * math.sin(q0) - k[12] * math.cos(q0) + y[2]
+        q0 = values[5]                  # hull.pitch_rad
+        z_qc = (values[2] - k[11] * math.sin(q0) - k[12] * math.cos(q0) + y[2]
                 + k[7] * math.sin(y[0] + q0))
-        return inputs[self._elevation_key] - z_qc
+        return elevation_m - z_qc

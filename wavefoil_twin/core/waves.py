@@ -457,6 +457,7 @@ class WaveStepper:
         self._peak = int(np.argmax(sea.amplitudes_m))
         self._fade: tuple[SeaState, float, float] | None = None     # (old sea, t0, duration)
         self._out = np.empty(len(self.output_signals))
+        self._template = dict.fromkeys(self.output_signals, 0.0)
 
     def set_sea_state(self, sea: SeaState, t_s: float, transition_s: float = 0.0) -> None:
         """Change the sea without restarting, crossfading from the old one.
@@ -525,9 +526,11 @@ class WaveStepper:
         # the hull has moved on during the step: predict its position at t + dt (eq. 3.64)
         x, y = x + vx * dt_s, y + vy * dt_s
         if self._fade is None and self.sea.is_regular and self._pick_xyz is not None:
+            # the foils' x, y, z go in as the picked tuple (no array per step)
             wave_kernel.regular_step(self.sea.kernel_regular, t_s + dt_s, x, y, yaw, vx, vy,
-                                     np.array(self._pick_xyz(inputs), dtype=float),
-                                     self._span_array, self._out)
-            return dict(zip(self.output_signals, self._out.tolist()))
+                                     self._pick_xyz(inputs), self._span_array, self._out)
+            out = self._template.copy()         # a dict of the same keys: no resizing
+            out.update(zip(self.output_signals, self._out.tolist()))
+            return out
         foil_xyz = {f: pick(inputs) for f, pick in self._pick_foil_xyz}
         return self._outputs(t_s + dt_s, (x, y, yaw, vx, vy), foil_xyz)
