@@ -151,38 +151,36 @@ def merged_initial(steppers: Sequence[Stepper]) -> dict[str, float]:
 class OutputCheck:
     """One finiteness test over all the outputs of a macro step (stepper.check_finite's rule).
 
-    Every output a stepper declares and does not list in ``optional_signals`` is summed in one
-    C call (any inf or NaN makes the sum non-finite); the optional ones may be NaN but not
-    infinite. Only when that fails, or a step's outputs are not the declared ones, are the
-    steppers' outputs checked one by one (``check_outputs``), which names the first stepper
-    and key that failed, as a check after each stepper would.
+    The values of the steppers without ``optional_signals`` are summed in C calls (any inf or
+    NaN makes the sum non-finite); a stepper with optional outputs, which may be NaN but not
+    infinite, gets its own test. Only when that fails are the steppers' outputs checked one by
+    one (``check_outputs``), which names the first stepper and key that failed, as a check
+    after each stepper would.
     """
 
     def __init__(self, steppers: Sequence[Stepper]):
-        optional = {name for s in steppers for name in getattr(s, 'optional_signals', ())}
-        names = [name for s in steppers for name in s.output_signals]
-        self.size = len(names)
-        self._required = _picker([n for n in names if n not in optional])
-        self._optional = _picker([n for n in names if n in optional])
+        self._optional = tuple((i, frozenset(s.optional_signals))
+                               for i, s in enumerate(steppers)
+                               if getattr(s, 'optional_signals', ()))
+        skip = {i for i, _ in self._optional}
+        self._plain = tuple(i for i in range(len(steppers)) if i not in skip)
 
-    def passes(self, signals: Mapping[str, float]) -> bool:
-        """Whether ``signals`` holds exactly the declared outputs, all finite where required
-        and not infinite where optional."""
-        if len(signals) != self.size:
+    def passes(self, outputs: Sequence[Mapping[str, float]]) -> bool:
+        """Whether every output is finite, the optional ones NaN or finite; ``outputs`` in the
+        order of the steppers."""
+        total = sum(map(sum, map(_values, map(outputs.__getitem__, self._plain))))
+        if not math.isfinite(total):
             return False
-        try:
-            total = sum(self._required(signals))
-            optional = self._optional(signals)
-        except KeyError:
-            return False
-        return math.isfinite(total) and not any(map(math.isinf, optional))
+        for i, optional in self._optional:
+            out = outputs[i]
+            if not math.isfinite(sum(out.values())):
+                for key, value in out.items():
+                    if not math.isfinite(value) and not (value != value and key in optional):
+                        return False
+        return True
 
 
-def _picker(names: Sequence[str]) -> Callable[[Mapping[str, float]], tuple]:
-    """``signals -> tuple of signals[name]``, one C call (itemgetter gives a scalar for one)."""
-    if len(names) > 1:
-        return operator.itemgetter(*names)
-    return lambda signals: tuple(signals[name] for name in names)
+_values = operator.methodcaller('values')
 
 
 def check_each(steppers: Sequence[Stepper], t_s: float,
@@ -212,7 +210,7 @@ def step_all(steppers: Sequence[Stepper], t_s: float, dt_s: float,
     except Exception:
         check_each(steppers, t_s + dt_s, outputs)
         raise
-    if not check.passes(new):
+    if not check.passes(outputs):
         check_each(steppers, t_s + dt_s, outputs)
     return new
 
