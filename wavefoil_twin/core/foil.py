@@ -428,18 +428,25 @@ class FoilStepper:
         substep count, the RK4 substeps of eq. 3.47 and 3.59 and the loads of eq. 3.48-3.51.
         """
         values = self._pick_inputs(inputs)
-        lock = self._lock_state(min(max(values[-1], 0.0), 1.0), dt_s)
+        requested = values[-1]
+        # held locked (propulsion): _lock_state's answer without the call
+        lock = 1.0 if requested >= 1.0 and self.locked else \
+            self._lock_state(min(max(requested, 0.0), 1.0), dt_s)
         y = self.y
-        if lock >= 1.0:
-            y = [y[0], y[1], 0.0, 0.0]
-        self._set_surface(self._immersion_at_start(y, values, inputs[self._elevation_key]),
-                          values[0])
+        y = (y[0], y[1], 0.0, 0.0) if lock >= 1.0 else tuple(y)
+        immersion, speed = self._immersion_at_start(y, values, inputs[self._elevation_key]), \
+            values[0]
+        if immersion >= self._half_chord and speed * speed <= GRAVITY_M_S2 * immersion:
+            # deep and slow: _set_surface's first case without the call
+            self._immersion, self._surface, self._kstep, self._phi = immersion, None, self._k, 1.0
+        else:
+            self._set_surface(immersion, speed)
         surface = self._surface
         y, out = foil_kernel.step(
             self._kstep, self._theodorsen, values, lock,
             _NO_SURFACE if surface is None else tuple(surface), surface is not None,
             self._lift_on_chord, self.pitch_rigid, STALL_ANGLE_RAD, VENTILATION_RAMP_RAD,
-            tuple(y), self.substeps, dt_s, self._chord, self._immersion, self._phi)
+            y, self.substeps, dt_s, self._chord, self._immersion, self._phi)
         self.y = list(y)
         signals = self._template.copy()       # a copy of a dict of the same keys: no resizing
         signals.update(zip(self._keys, out))

@@ -159,10 +159,9 @@ class OutputCheck:
     """
 
     def __init__(self, steppers: Sequence[Stepper]):
-        self._optional = tuple((i, frozenset(s.optional_signals))
-                               for i, s in enumerate(steppers)
+        self._optional = tuple(_OptionalTest(i, s) for i, s in enumerate(steppers)
                                if getattr(s, 'optional_signals', ()))
-        skip = {i for i, _ in self._optional}
+        skip = {test.index for test in self._optional}
         self._plain = tuple(i for i in range(len(steppers)) if i not in skip)
 
     def passes(self, outputs: Sequence[Mapping[str, float]]) -> bool:
@@ -171,13 +170,37 @@ class OutputCheck:
         total = sum(map(sum, map(_values, map(outputs.__getitem__, self._plain))))
         if not math.isfinite(total):
             return False
-        for i, optional in self._optional:
-            out = outputs[i]
-            if not math.isfinite(sum(out.values())):
-                for key, value in out.items():
-                    if not math.isfinite(value) and not (value != value and key in optional):
-                        return False
-        return True
+        return all(test.passes(outputs[test.index]) for test in self._optional)
+
+
+class _OptionalTest:
+    """check_finite's rule for one stepper with optional outputs, as a test: its other
+    outputs summed in one C call, the optional ones tested for inf."""
+
+    def __init__(self, index: int, stepper: Stepper):
+        self.index = index
+        self.optional = frozenset(stepper.optional_signals)
+        names = tuple(stepper.output_signals)
+        self.size = len(names)
+        self.required = _picker([n for n in names if n not in self.optional])
+        self.optionals = _picker([n for n in names if n in self.optional])
+
+    def passes(self, out: Mapping[str, float]) -> bool:
+        if len(out) == self.size:
+            try:
+                return math.isfinite(sum(self.required(out))) and \
+                    not any(map(math.isinf, self.optionals(out)))
+            except KeyError:            # not the declared outputs: every value tested below
+                pass
+        return all(math.isfinite(value) or (value != value and key in self.optional)
+                   for key, value in out.items())
+
+
+def _picker(names: Sequence[str]) -> Callable[[Mapping[str, float]], tuple]:
+    """``signals -> tuple of signals[name]`` in one C call (itemgetter: a scalar for one)."""
+    if len(names) > 1:
+        return operator.itemgetter(*names)
+    return lambda signals: tuple(signals[name] for name in names)
 
 
 _values = operator.methodcaller('values')
