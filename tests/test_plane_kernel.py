@@ -9,11 +9,18 @@ flow (core/sea_kernel.py): identities with the code they stand beside.
 - The wind's loads are core/windage.py's.
 - The irregular sea's sums agree with numpy's dot products of the same terms (eq. 3.28-3.30)
   to round-off.
+- The hull steps a manoeuvre (rudder, wind, a change of current, a crossfade between oblique
+  seas) as the interpreted right-hand side did before the kernel: ``data/hull_manoeuvre.npz``
+  was recorded at 546b16b with ``PYTHONPATH=<546b16b checkout> python
+  tests/hull_manoeuvre.py``. This machine gives the same doubles; the comparison allows 1e-12
+  of each signal's largest value for another libm.
 """
+
 import math
 
 import numpy as np
 import pytest
+from hull_manoeuvre import GOLDEN, MANOEUVRES, manoeuvre, manoeuvre_names
 
 from wavefoil_twin.core import hull_kernel, plane_kernel
 from wavefoil_twin.core.waves import SeaState, crossfade_weight, jonswap_spectrum
@@ -158,3 +165,18 @@ def test_the_irregular_seas_sums_are_the_dot_products(long_crested, span_m, head
     scale = float(np.sum(decay * (1.0 + np.abs(rate))))
     assert np.allclose(got, expected, rtol=0.0, atol=1e-13 * scale)
     assert sea.elevation(x, t, y) == pytest.approx(float(a @ np.sin(psi)), abs=1e-13)
+
+
+
+@pytest.mark.parametrize('case', sorted(MANOEUVRES))
+def test_the_hull_manoeuvres_as_the_interpreted_step_did(case):
+    expected = np.load(GOLDEN)[case]
+    got = manoeuvre(case)
+    assert got.shape == expected.shape
+    scale = np.max(np.abs(expected), axis=0)
+    assert np.all(np.abs(got - expected) <= 1e-12 * scale)
+    # the manoeuvre exercised the plane: the vessel swayed and turned both ways
+    names = manoeuvre_names(case)
+    r = got[:, names.index('hull.yaw_rate_rad_s')]
+    assert r.max() > 0.0 > r.min() and np.ptp(got[:, names.index('hull.sway_speed_m_s')]) > 0
+

@@ -41,7 +41,7 @@ from __future__ import annotations
 import math
 import operator
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -144,36 +144,27 @@ class _Strut(NamedTuple):
 
 @dataclass(slots=True)
 class _Held:
-    """Everything held over one macro step; the foil forces move along ``slope``."""
+    """What one macro step with the horizontal plane in play holds (core/plane_kernel.py)."""
 
-    minv: tuple[float, float, float, float]
-    c: tuple[float, float, float, float]    # C33, C35, C53, C55 with the speed terms k
-    b: tuple[float, float, float, float]    # B33, B35, B53, B55 (of ``rad``)
-    fz: float
-    my: float
-    fx: float
-    raw: float
-    # (P3, P5, P1, P2, P6) per component, complex arrays; P2, P6 None: no sway force
+    # the step's constants packed as hull_kernel's ``held`` (coefficients, foil forces and
+    # their slope, R_AW, resistance coefficient, heading), and the free foils' struts (the
+    # strut force solved with the hull), a _Strut's fields per row
+    packed: tuple[float, ...]
+    strut_array: np.ndarray
+    raw: float                         # R_AW [N]
+    # (P3, P5, P1, P2, P6) per component, complex arrays (P3-P1 views of the buffer the next
+    # hold overwrites); P2, P6 None: no sway force
     phasors: tuple
-    regular: bool = field(default=True)
-    c_res: float = 0.0          # R_SW + R_W + R_APP = c_res U |U|, held at the step's speed
     fade: tuple | None = None          # crossfade: (t0, duration, old sea, old phasors)
-    # the horizontal plane: the inverse sway-yaw mass matrix (None: heading held, no sway),
-    # the rudder angle over the step [rad] and the rigid-body mass in m u r
+    # the inverse sway-yaw mass matrix (None: heading held, no sway) and the rudder angle over
+    # the step [rad]
     plane: tuple[float, float, float, float] | None = None
     delta: float = 0.0
-    yaw_cs: tuple[float, float, float] = (0.0, 1.0, 0.0)   # (yaw, cos, sin) at the step start
     drift: tuple[float, float] = (0.0, 0.0)     # mean sway force [N], yaw moment [N m]
     # the waves' lateral orbital velocity at each lifting surface and its rate [m/s, m/s^2],
     # extrapolated over the step; None: no lateral flow (head and following seas)
-    wave_flow: tuple[tuple[float, float], ...] | None = None
+    wave_flow: tuple[tuple[float, float], ...] | np.ndarray | None = None
     forced: bool = False        # rudder, drift, lateral flow or wind on the horizontal plane
-    t0: float = 0.0                    # start of the step
-    slope: tuple[float, float, float] = (0.0, 0.0, 0.0)    # d(fz, my, fx)/dt [N/s, N m/s, N/s]
-    # for the kernel (core/hull_kernel.py): the step's constants packed as its ``held``, and
-    # the free foils' struts (the strut force solved with the hull), a _Strut's fields per row
-    packed: tuple[float, ...] = ()
-    strut_array: np.ndarray | None = None
 
 
 def _pivot_heave(x: float, d: float, h: float, hd: float, qd: float, sq: float,
@@ -250,6 +241,7 @@ class HullStepper:
         self._previous = np.zeros(6)
         self._fade: tuple | None = None     # (old sea, old excitation, t0, duration)
         self._t_hold = 0.0                  # start time of the step being held
+        self._load_kernels()
 
     def _plane_matrix(self) -> tuple[float, float, float, float] | None:
         """Inverse of the sway-yaw mass matrix [[m + a22, a26], [a26, Izz + a66]]."""
@@ -286,9 +278,26 @@ class HullStepper:
             consts[k.WIND_CENTRE] = w.lateral_centre_x_m
         self._man = consts
         self._no_flow = np.zeros((len(self._surf), 2))
-        self._flow = np.empty((len(self._surf), 2))      # regular_surface_flow's output
         self._surfaces = np.array(man.surfaces if man is not None else (),
                                   dtype=float).reshape(-1, 2)
+
+    def _load_kernels(self) -> None:
+        """Load (on the first run compile) the step's kernels with the argument types of this
+        hull's steps, at build time rather than in a node's first step callback: the at-rest
+        step, and the plane's with a manoeuvring model or wind. Nothing of the state moves
+        (a scratch force-slope state; the hold's buffers are rewritten every step)."""
+        args = self._hold_args({name: 0.0 for name in self.input_signals})
+        previous = np.zeros_like(self._previous)
+        sea = self.sea
+        hull_kernel.rest_step(*args[:10], previous, *args[11:], sea.kernel_sea,
+                              sea.kernel_components, 1.0, 0, 0.0)
+        if self._plane is None and self._windage is None:
+            return
+        plane_kernel.advance((1.0,) * hull_kernel.N_HELD, (sea.kernel_sea,
+                             sea.kernel_components, self._phasor_out) * 2, self._strut_buf[:0],
+                             self._man, self._surf, *self._cross_tables,
+                             np.zeros(plane_kernel.N_STEP), self._no_flow, (0.0,) * 10, 0.0,
+                             1.0, 0, 0.0)
 
     def _plane_step(self, held: _Held) -> tuple[np.ndarray, np.ndarray]:
         """core/plane_kernel.py's ``step`` and ``flow`` of the step ``held``."""
@@ -451,18 +460,14 @@ class HullStepper:
         """What the step holds for the kernels (``_Held``): ``_hold_packed`` and the
         horizontal plane's and the crossfade's terms."""
         U = self.y[1]
-        sea, exc, k = self.sea, self.excitation, hull_kernel
+        exc = self.excitation
         packed, n = self._hold_packed(inputs)
         p2 = p6 = None
         if exc.lateral:
             p2, p6 = self._lateral_phasors
         out = self._phasor_rows
-        held = _Held(packed[k.MINV:k.C], packed[k.C:k.B], packed[k.B:k.FZ], packed[k.FZ],
-                     packed[k.MY], packed[k.FX], packed[k.RAW], (out[0], out[1], out[2], p2, p6),
-                     sea.is_regular, packed[k.C_RES], t0=self._t_hold,
-                     slope=packed[k.SLOPE:k.YAW_CS], plane=self._plane, delta=self.delta,
-                     yaw_cs=packed[k.YAW_CS:k.SURGE_MASS], packed=packed,
-                     strut_array=self._strut_buf[:n])
+        held = _Held(packed, self._strut_buf[:n], packed[hull_kernel.RAW],
+                     (out[0], out[1], out[2], p2, p6), plane=self._plane, delta=self.delta)
         if self._plane is not None:
             if self._drift[0] != 0.0 or self._drift[1] != 0.0:
                 held.drift = self._held_drift()
@@ -511,24 +516,21 @@ class HullStepper:
             return None
         x, U, _, _, _, _, y, v, psi, _ = self.y
         if self._fade is None:
-            sea = self.sea
+            sea, flow = self.sea, np.empty((len(self._surfaces), 2))
             if sea.is_regular:
                 plane_kernel.regular_surface_flow(sea.kernel_regular, self._surfaces, x, y,
-                                                  psi, U, v, self._t_hold, self._flow)
+                                                  psi, U, v, self._t_hold, flow)
             else:
                 sea_kernel.surface_flow(sea.kernel_irregular, sea.kernel_components,
                                         sea.kernel_spectrum, sea.ramp(self._t_hold),
-                                        self._surfaces, x, y, psi, U, v, self._t_hold,
-                                        self._flow)
-            return self._flow
+                                        self._surfaces, x, y, psi, U, v, self._t_hold, flow)
+            return flow
         c, s = math.cos(psi), math.sin(psi)
         vx, vy, across = U * c - v * s, U * s + v * c, psi + 0.5 * math.pi
         t = self._t_hold
-        seas = [(self.sea, 1.0)]
-        if self._fade is not None:
-            old, _, t0, duration = self._fade
-            w = crossfade_weight(t, t0, duration)
-            seas = [(self.sea, w), (old, 1.0 - w)]
+        old, _, t0, duration = self._fade
+        w = crossfade_weight(t, t0, duration)
+        seas = ((self.sea, w), (old, 1.0 - w))
         flow = []
         for xs, depth in self.maneuvering.surfaces:
             px, py = x + xs * c, y + xs * s
