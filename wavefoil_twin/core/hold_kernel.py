@@ -106,7 +106,7 @@ def _numpy_quotient(a, b):
 
 
 @kernel
-def _bisect_right(a, n, x):
+def bisect_right(a, n, x):
     """The index i with a[i - 1] <= x < a[i] in the sorted a[:n] (bisect.bisect_right)."""
     lo, hi = 0, n
     while lo < hi:
@@ -128,7 +128,7 @@ def _interp_position(xp, x):
         return 0.0
     if not x < xp[n - 1]:
         return float(n - 1)
-    j = _bisect_right(xp, n, x) - 1
+    j = bisect_right(xp, n, x) - 1
     if x == xp[j]:
         return float(j)
     return 1.0 / (xp[j + 1] - xp[j]) * (x - xp[j]) + j
@@ -199,7 +199,7 @@ def _wave_coefficient(consts, wave, U):
     t = consts[W_GL] / (u * u)
     if t <= wave[0, 0]:
         return wave[0, 1]
-    i = min(_bisect_right(wave[:, 0], n, t) - 1, n - 2)
+    i = min(bisect_right(wave[:, 0], n, t) - 1, n - 2)
     d = t - wave[i, 0]
     return ((wave[i, 2] * d + wave[i, 3]) * d + wave[i, 4]) * d + wave[i, 5]
 

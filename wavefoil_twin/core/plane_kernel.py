@@ -32,6 +32,7 @@ import numpy as np
 
 from wavefoil_twin.core import hull_kernel as hk
 from wavefoil_twin.core import sea_kernel
+from wavefoil_twin.core.hold_kernel import bisect_right
 from wavefoil_twin.core.jit_kernel import kernel
 from wavefoil_twin.core.wave_kernel import regular_kinematics
 
@@ -78,24 +79,11 @@ def surface_loads(u, w, delta, k):
 
 
 @kernel
-def _bisect_right(xs, x):
-    """The index of the first station > x (Python's bisect.bisect_right)."""
-    lo, hi = 0, xs.shape[0]
-    while lo < hi:
-        mid = (lo + hi) // 2
-        if x < xs[mid]:
-            hi = mid
-        else:
-            lo = mid + 1
-    return lo
-
-
-@kernel
 def _partial_moments(xs, segs, cum, x0):
     """The draft moments M_0..M_3 [m^(k+2)] from the aft end to x0 [m] inside the stations:
     the moments up to the station before x0 plus the part of its segment (drafts linear
     between the stations, CrossFlowDrag)."""
-    i = min(_bisect_right(xs, x0) - 1, xs.shape[0] - 2)
+    i = min(bisect_right(xs, xs.shape[0], x0) - 1, xs.shape[0] - 2)
     c, s = segs[i, 0], segs[i, 1]
     a = xs[i]
     a2 = a * a
