@@ -149,11 +149,6 @@ class SeaState:
         self.__dict__['kernel_regular'] = tuple(float(v) for v in (
             self.ramp_s, self.wavenumbers_rad_m[0], self.omegas_rad_s[0], self.phases_rad[0],
             self.amplitudes_m[0], ca[0], sa[0], axes[0], self.sign, *self.mean_axis_cs))
-        # a regular wave's phase as plain floats (k cos a, k sin a, s omega, phi): the hull
-        # evaluates it in every RK4 stage
-        self.__dict__['phase_floats'] = (
-            float(self._k_xy[0][0]), float(self._k_xy[1][0]),
-            self.sign * float(self.omegas_rad_s[0]), float(self.phases_rad[0]))
 
     @classmethod
     def regular(cls, *, amplitude_m: float, frequency_hz: float, heading: str = 'head',
