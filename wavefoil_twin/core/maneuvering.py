@@ -179,7 +179,6 @@ class CrossFlowDrag:
         for i, (c, s) in enumerate(self.segments):
             part = self._segment(c, s, self.xs[i], self.xs[i + 1])
             self.cumulative.append([a + b for a, b in zip(self.cumulative[-1], part)])
-        self.total = self.cumulative[-1]
         # as core/plane_kernel.py takes them: stations, segments (c, s), moments per station
         self.tables = (np.array(self.xs), np.array(self.segments).reshape(-1, 2),
                        np.array(self.cumulative).reshape(-1, 4))
