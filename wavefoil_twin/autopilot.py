@@ -66,6 +66,9 @@ STATE_TOPICS = (('control/state', JointState), ('hull/twist', TwistStamped),
                 ('hull/ground/position', PointStamped))
 MARKER = 'control/state'          # published every step: the step's clock for the autopilot
 SETTLE_S = 0.5                    # the graph must stay unchanged this long before step 0
+# A service's request topic can match before its reply topic does, and a reply sent before
+# that is lost: an unanswered request for the navigation periods is sent again after this long
+PERIOD_RETRY_S = 2.0
 
 
 @dataclass(frozen=True)
@@ -143,8 +146,9 @@ class Autopilot(Node):
         self._marks: deque[int] = deque()    # steps (MARKER stamps) still to handle, in order
         self._handled = -1                   # stamp of the last step handled
         self._last_mark: int | None = None
-        self._period_request = None          # the navigation node's periods, asked once
+        self._period_request = None          # the pending request for the navigation periods
         self._period_client = None
+        self._period_asked = 0.0             # time.monotonic() of the request
 
     # -- callbacks to override -------------------------------------------------------------
     def on_odometry(self, msg: Odometry) -> None:
@@ -222,21 +226,25 @@ class Autopilot(Node):
         return self._every_step + self._navigation
 
     def _learn_periods(self) -> str | None:
-        """Ask the navigation node for the sample periods this autopilot needs (once); None
-        when they are known, else what it still waits for."""
+        """Ask the navigation node for the sample periods this autopilot needs (again when no
+        reply came within PERIOD_RETRY_S); None when they are known, else what it still waits
+        for."""
         wanted = {ODOM_TOPIC: ('odometry_period_steps', 'odom_period_steps'),
                   FIX_TOPIC: ('fix_period_steps', 'gps_period_steps')}
         missing = [wanted[t] for t in self._navigation if getattr(self, wanted[t][0]) is None]
         if not missing:
             return None
         if self._period_request is None:
-            client = AsyncParameterClient(self, NAVIGATION_NODE)
+            client = self._period_client or AsyncParameterClient(self, NAVIGATION_NODE)
+            self._period_client = client
             if not client.services_are_ready():
                 return f'the {NAVIGATION_NODE} node\'s parameter service'
             self._period_request = client.get_parameters([p for _, p in missing])
-            self._period_client = client
+            self._period_asked = time.monotonic()
             return f'the {NAVIGATION_NODE} node\'s sample periods'
         if not self._period_request.done():
+            if time.monotonic() - self._period_asked > PERIOD_RETRY_S:
+                self._period_request = None              # ask again (PERIOD_RETRY_S)
             return f'the {NAVIGATION_NODE} node\'s sample periods'
         values = self._period_request.result().values
         for (attr, name), value in zip(missing, values):
