@@ -10,11 +10,13 @@ from pathlib import Path
 
 import pytest
 
+from tests import toy_model
 from wavefoil_twin.bags.rosbag2 import bag_info
 from wavefoil_twin.bags.series import iter_raw
 from wavefoil_twin.ros.graph.launcher import run_graph
 from wavefoil_twin.ros.graph.supervisor import group_members
 from wavefoil_twin.ros.nodes.recorder import CHUNK_BYTES
+from wavefoil_twin.ros.topics import build_topics, node_name
 
 TOY = 'toy_model:build'
 ROOT = Path(__file__).resolve().parents[1]
@@ -75,6 +77,13 @@ def in_background(fn):
     thread = threading.Thread(target=target, daemon=True)
     thread.start()
     return thread, errors
+
+
+def readers_of(stepper: str) -> set[str]:
+    """Node names of the toy steppers that read a topic ``stepper`` publishes."""
+    steppers = toy_model.build()
+    return {node_name(r) for t in build_topics(steppers) if t.publisher == stepper
+            for r in t.subscribers}
 
 
 def run_toy(tmp_path, **kw):
@@ -146,8 +155,10 @@ def test_a_node_that_stops_answering_times_out(tmp_path):
     s = run_toy(tmp_path, duration_s=10_000.0, dt_s=0.01, step_timeout_s=5.0)
     thread.join(35)
     assert not errors and stopped, (errors, s['error'])
-    assert 'foil_fwd stopped answering' in s['error'], s['error']
-    assert s['missing_nodes'] == ['foil_fwd']
+    # the frozen node is named; a node that reads its topics may be named beside it, since a
+    # reliable sample the frozen writer had not yet delivered can never be resent to it
+    assert 'stopped answering' in s['error'] and 'foil_fwd' in s['missing_nodes'], s['error']
+    assert set(s['missing_nodes']) - {'foil_fwd'} <= readers_of('foil.fwd'), s['error']
     assert time.monotonic() - t0 < 55
     assert bag_info(tmp_path / 'bag')['message_count'] > 0
     assert_clean(s, tmp_path / 'run')
