@@ -122,9 +122,53 @@ def domain_lock(requested: int | None = None) -> Iterator[int]:
         _unlock(domain)
 
 
-def graph_env(domain: int, base: dict | None = None) -> dict:
-    """Environment for the processes of one run: its domain, localhost discovery."""
+# Fast DDS participant discovery for the processes a graph run starts. An announcement is a
+# UDP datagram nobody acknowledges: ten processes starting at once on two cores drop some of
+# the default five (100 ms apart), and a pair that missed them waited for the next periodic
+# one, 3 s later (a start-up 2-3 s slower than the rest, or past a 5 s step timeout). Twenty
+# announcements over the first second and one a second after that bound the wait at 1 s.
+DISCOVERY_PROFILE_ENV = 'FASTRTPS_DEFAULT_PROFILES_FILE'     # Fast DDS 2.x (ROS 2 Jazzy)
+DISCOVERY_PROFILE_FILE = 'fastdds_discovery.xml'
+INITIAL_ANNOUNCEMENTS = 20
+INITIAL_ANNOUNCEMENT_PERIOD_NS = 50_000_000
+ANNOUNCEMENT_PERIOD_S = 1
+_DISCOVERY_PROFILE = f"""<?xml version="1.0" encoding="UTF-8" ?>
+<!-- written by wavefoil_twin for the processes of one graph run (ros/graph/domain.py) -->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="wavefoil_twin_graph" is_default_profile="true">
+    <rtps>
+      <builtin>
+        <discovery_config>
+          <initialAnnouncements>
+            <count>{INITIAL_ANNOUNCEMENTS}</count>
+            <period><nanosec>{INITIAL_ANNOUNCEMENT_PERIOD_NS}</nanosec></period>
+          </initialAnnouncements>
+          <leaseAnnouncement><sec>{ANNOUNCEMENT_PERIOD_S}</sec></leaseAnnouncement>
+        </discovery_config>
+      </builtin>
+    </rtps>
+  </participant>
+</profiles>
+"""
+
+
+def uses_own_dds_profile(env: Mapping[str, str]) -> bool:
+    """Whether ``env`` names a DDS other than Fast DDS or a Fast DDS profile of its own (which
+    the graph then uses as it is)."""
+    rmw = env.get('RMW_IMPLEMENTATION', '')
+    return bool(env.get(DISCOVERY_PROFILE_ENV)) or (rmw not in ('', 'rmw_fastrtps_cpp'))
+
+
+def graph_env(domain: int, base: dict | None = None, *,
+              profile_dir: str | Path | None = None) -> dict:
+    """Environment for the processes of one run: its domain, localhost discovery; with
+    ``profile_dir`` (the run's folder) also the discovery profile above, written there,
+    unless the environment has a DDS profile of its own (``uses_own_dds_profile``)."""
     env = dict(os.environ if base is None else base)
     env.update(LOCAL_DISCOVERY)
     env['ROS_DOMAIN_ID'] = str(domain)
+    if profile_dir is not None and not uses_own_dds_profile(env):
+        path = Path(profile_dir) / DISCOVERY_PROFILE_FILE
+        path.write_text(_DISCOVERY_PROFILE)
+        env[DISCOVERY_PROFILE_ENV] = str(path)
     return env

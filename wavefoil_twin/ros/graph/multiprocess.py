@@ -22,7 +22,7 @@ from wavefoil_twin.ros.graph.supervisor import Child, child_setup, spawn, stop_a
 from wavefoil_twin.ros.nodes import navigation
 from wavefoil_twin.ros.nodes.factory import executable
 from wavefoil_twin.ros.nodes.runner import CaughtSignals
-from wavefoil_twin.ros.topics import node_name
+from wavefoil_twin.ros.topics import EXTRA_TOPICS, NAV_TOPICS, build_topics, node_name
 
 PACKAGE_ROOT = str(Path(__file__).resolve().parents[3])
 
@@ -89,6 +89,33 @@ def _retitle(title: str) -> None:
         ctypes.CDLL(None).prctl(15, title.split()[0].encode()[:15], 0, 0, 0)   # PR_SET_NAME
     except (OSError, ValueError, IndexError, AttributeError):
         pass
+
+
+# The ROS interfaces every node's base class serves (parameters, logger levels, type
+# descriptions) besides its topics' messages.
+NODE_INTERFACES = ('rcl_interfaces/msg/ParameterEvent', 'rcl_interfaces/msg/Log',
+                   'rcl_interfaces/srv/DescribeParameters', 'rcl_interfaces/srv/GetParameters',
+                   'rcl_interfaces/srv/GetParameterTypes', 'rcl_interfaces/srv/ListParameters',
+                   'rcl_interfaces/srv/SetParameters',
+                   'rcl_interfaces/srv/SetParametersAtomically',
+                   'rcl_interfaces/srv/GetLoggerLevels', 'rcl_interfaces/srv/SetLoggerLevels',
+                   'type_description_interfaces/srv/GetTypeDescription')
+
+
+def preload_for_fork(steppers: Sequence) -> None:
+    """Load, in the launcher before it forks, what every node would load for itself after
+    the fork: the type support of each message and service the graph's nodes use, and the
+    rosbags type store the recorder serializes with. Ten processes loading the same
+    libraries at once on two cores cost each of them up to a second of start-up."""
+    from rclpy.type_support import check_for_type_support
+
+    from wavefoil_twin.bags.rosbag2 import _typestore
+    from wavefoil_twin.ros.nodes.lockstep import message_class
+    names = {t.type_name for t in build_topics(steppers)} | {
+        t.type_name for t in (*EXTRA_TOPICS, *NAV_TOPICS)} | set(NODE_INTERFACES)
+    for name in sorted(names):
+        check_for_type_support(message_class(name))
+    _typestore()
 
 
 def fork_spawn(name: str, module: str, ros_args: list[str], *, env: dict,
@@ -181,13 +208,15 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
         doc[f'{namespace}/{name}' if namespace else name] = {'ros__parameters': own}
     params_file = run_dir / 'params.yaml'
     params_file.write_text(yaml.safe_dump(doc, sort_keys=False))
-    env = graph_env(domain)
+    env = graph_env(domain, profile_dir=run_dir)
     env['PYTHONPATH'] = PACKAGE_ROOT + (':' + env['PYTHONPATH'] if env.get('PYTHONPATH') else '')
     env.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '0')
     children, error = [], None
     with nullcontext(signals) if signals is not None else CaughtSignals() as signals:
         try:
             remap = ['-r', f'__ns:={namespace}'] if namespace else []
+            if may_fork():
+                preload_for_fork(steppers)
             for name, module, _ in plan:
                 children.append(start_node(name, module, ['-r', f'__node:={name}', *remap,
                                                      '--params-file', str(params_file)],
