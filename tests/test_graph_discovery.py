@@ -8,6 +8,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
+from wavefoil_twin.ros.graph import domain
 from wavefoil_twin.ros.graph.domain import (
     ANNOUNCEMENT_PERIOD_S,
     DISCOVERY_PROFILE_ENV,
@@ -31,8 +32,13 @@ print('participant ok')
 
 
 def clean_env() -> dict:
-    return {k: v for k, v in os.environ.items()
-            if k not in (DISCOVERY_PROFILE_ENV, 'RMW_IMPLEMENTATION')}
+    return {k: v for k, v in os.environ.items() if k not in (
+        DISCOVERY_PROFILE_ENV, 'FASTDDS_DEFAULT_PROFILES_FILE', 'RMW_IMPLEMENTATION')}
+
+
+def broken(profile: str) -> str:
+    """The profile with a count Fast DDS cannot parse (it says so, then uses its defaults)."""
+    return profile.replace(f'<count>{INITIAL_ANNOUNCEMENTS}</count>', '<count>twenty</count>')
 
 
 def test_the_profile_is_written_into_the_run_folder_with_its_timings(tmp_path):
@@ -51,7 +57,15 @@ def test_the_profile_is_written_into_the_run_folder_with_its_timings(tmp_path):
     assert period == ANNOUNCEMENT_PERIOD_S == 1
 
 
+@pytest.mark.parametrize('rmw', ['rmw_fastrtps_cpp', 'rmw_fastrtps_dynamic_cpp'])
+def test_a_fast_dds_rmw_named_explicitly_gets_the_profile(tmp_path, rmw):
+    env = graph_env(7, {**clean_env(), 'RMW_IMPLEMENTATION': rmw}, profile_dir=tmp_path)
+    assert env[DISCOVERY_PROFILE_ENV] == str(tmp_path / DISCOVERY_PROFILE_FILE)
+    assert env['RMW_IMPLEMENTATION'] == rmw
+
+
 @pytest.mark.parametrize('own', [{DISCOVERY_PROFILE_ENV: '/etc/my_fastdds.xml'},
+                                 {'FASTDDS_DEFAULT_PROFILES_FILE': '/etc/my_fastdds3.xml'},
                                  {'RMW_IMPLEMENTATION': 'rmw_cyclonedds_cpp'}])
 def test_a_users_own_dds_setup_is_left_as_it_is(tmp_path, own):
     env = graph_env(7, {**clean_env(), **own}, profile_dir=tmp_path)
@@ -73,22 +87,32 @@ def test_a_real_participant_loads_the_profile_without_a_parser_error(tmp_path):
     with domain_lock(None) as domain:
         out = _probe(graph_env(domain, clean_env(), profile_dir=tmp_path))
         # the check can fail: Fast DDS reports a profile it cannot parse on the same streams
-        broken = tmp_path / 'broken.xml'
-        broken.write_text((tmp_path / DISCOVERY_PROFILE_FILE).read_text().replace(
-            f'<count>{INITIAL_ANNOUNCEMENTS}</count>', '<count>twenty</count>'))
-        bad = _probe({**graph_env(domain, clean_env()), DISCOVERY_PROFILE_ENV: str(broken)})
+        bad_file = tmp_path / 'broken.xml'
+        bad_file.write_text(broken((tmp_path / DISCOVERY_PROFILE_FILE).read_text()))
+        bad = _probe({**graph_env(domain, clean_env()), DISCOVERY_PROFILE_ENV: str(bad_file)})
     assert out.returncode == 0 and 'participant ok' in out.stdout, out.stderr
     assert 'XMLPARSER' not in out.stdout + out.stderr, out.stdout + out.stderr
     assert 'XMLPARSER' in bad.stdout + bad.stderr and 'participant ok' in bad.stdout
 
 
-def test_a_graph_run_gives_every_node_the_profile(tmp_path):
-    run_dir = tmp_path / 'run'
+def _toy_run(run_dir):
     s = run_graph('', layout='processes', model='toy_model:build', duration_s=0.2, dt_s=0.01,
                   bag_dir=None, run_dir=run_dir, max_wall_s=60)
     assert s['error'] is None, s['error']
     assert (run_dir / DISCOVERY_PROFILE_FILE).is_file()
-    logs = sorted((run_dir / 'logs').glob('*.log'))
-    assert {p.stem for p in logs} >= {'sim_clock', 'hull_dynamics', 'foil_fwd'}
-    for log in logs:
-        assert 'XMLPARSER' not in log.read_text(), log
+    logs = {p.stem: p.read_text() for p in (run_dir / 'logs').glob('*.log')}
+    assert set(logs) == {'sim_clock', 'recorder', 'wave_source', 'hull_dynamics', 'foil_fwd',
+                         'mode_controller'}, sorted(logs)
+    return logs
+
+
+@pytest.mark.parametrize('start', ['fresh interpreters', 'forked'])
+def test_a_graph_run_gives_every_node_the_profile(tmp_path, monkeypatch, request, start):
+    if start == 'forked':                      # as the console script starts them
+        request.getfixturevalue('forked_nodes')
+    for name, log in _toy_run(tmp_path / 'good').items():
+        assert 'XMLPARSER' not in log, (name, log)
+    # every node reads the run's file: a broken one is reported in every node's log
+    monkeypatch.setattr(domain, '_DISCOVERY_PROFILE', broken(domain._DISCOVERY_PROFILE))
+    for name, log in _toy_run(tmp_path / 'broken').items():
+        assert 'XMLPARSER' in log, (name, log)

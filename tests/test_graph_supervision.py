@@ -79,11 +79,18 @@ def in_background(fn):
     return thread, errors
 
 
-def readers_of(stepper: str) -> set[str]:
-    """Node names of the toy steppers that read a topic ``stepper`` publishes."""
-    steppers = toy_model.build()
-    return {node_name(r) for t in build_topics(steppers) if t.publisher == stepper
-            for r in t.subscribers}
+def downstream_of(stepper: str) -> set[str]:
+    """Node names of the toy steppers that read a topic ``stepper`` publishes, or a topic of
+    one of those, and so on: the nodes a frozen ``stepper`` can hold up."""
+    topics = build_topics(toy_model.build())
+    found, todo = set(), [stepper]
+    while todo:
+        publisher = todo.pop()
+        for reader in {r for t in topics if t.publisher == publisher for r in t.subscribers}:
+            if reader not in found and reader != stepper:
+                found.add(reader)
+                todo.append(reader)
+    return {node_name(s) for s in found}
 
 
 def run_toy(tmp_path, **kw):
@@ -155,10 +162,12 @@ def test_a_node_that_stops_answering_times_out(tmp_path):
     s = run_toy(tmp_path, duration_s=10_000.0, dt_s=0.01, step_timeout_s=5.0)
     thread.join(35)
     assert not errors and stopped, (errors, s['error'])
-    # the frozen node is named; a node that reads its topics may be named beside it, since a
+    # the frozen node is named; a node downstream of it may be named beside it, since a
     # reliable sample the frozen writer had not yet delivered can never be resent to it
-    assert 'stopped answering' in s['error'] and 'foil_fwd' in s['missing_nodes'], s['error']
-    assert set(s['missing_nodes']) - {'foil_fwd'} <= readers_of('foil.fwd'), s['error']
+    missing = s['missing_nodes']
+    assert s['error'].endswith(', '.join(missing) + ' stopped answering'), s['error']
+    assert 'foil_fwd' in missing, s['error']
+    assert set(missing) - {'foil_fwd'} <= downstream_of('foil.fwd'), s['error']
     assert time.monotonic() - t0 < 55
     assert bag_info(tmp_path / 'bag')['message_count'] > 0
     assert_clean(s, tmp_path / 'run')

@@ -137,7 +137,8 @@ def test_sigint_at_any_moment_keeps_every_leg_that_ran(strip):
     mission = mission_from_dict({'vessel': 'fleur', 'settle_s': 0.05, 'legs': legs})
     MissionRunner(mission, strip=strip).run()          # loads the kernels
     # the signals are spread over the first half of a warm run's step loops (the sender
-    # counts from the loop's start), so each lands before the run ends, however fast it is
+    # counts from the first leg's start, a little before its step loop), so each lands before
+    # the run ends, however fast it is
     wall = MissionRunner(mission, strip=strip).run().wall_time_s
     guard = _Guard()
     previous = signal.signal(signal.SIGINT, guard)

@@ -152,18 +152,24 @@ _DISCOVERY_PROFILE = f"""<?xml version="1.0" encoding="UTF-8" ?>
 """
 
 
+# The RMWs that read DISCOVERY_PROFILE_ENV ('' is ROS 2 Jazzy's default, rmw_fastrtps_cpp).
+FAST_DDS_RMWS = ('', 'rmw_fastrtps_cpp', 'rmw_fastrtps_dynamic_cpp')
+USER_PROFILE_ENVS = (DISCOVERY_PROFILE_ENV, 'FASTDDS_DEFAULT_PROFILES_FILE')   # 2.x, 3.x
+
+
 def uses_own_dds_profile(env: Mapping[str, str]) -> bool:
-    """Whether ``env`` names a DDS other than Fast DDS or a Fast DDS profile of its own (which
-    the graph then uses as it is)."""
-    rmw = env.get('RMW_IMPLEMENTATION', '')
-    return bool(env.get(DISCOVERY_PROFILE_ENV)) or (rmw not in ('', 'rmw_fastrtps_cpp'))
+    """Whether ``env`` names an RMW that is not Fast DDS or a Fast DDS profile file of its
+    own: the graph's processes then keep those settings as they are."""
+    return (any(env.get(name) for name in USER_PROFILE_ENVS)
+            or env.get('RMW_IMPLEMENTATION', '') not in FAST_DDS_RMWS)
 
 
 def graph_env(domain: int, base: dict | None = None, *,
               profile_dir: str | Path | None = None) -> dict:
     """Environment for the processes of one run: its domain, localhost discovery; with
-    ``profile_dir`` (the run's folder) also the discovery profile above, written there,
-    unless the environment has a DDS profile of its own (``uses_own_dds_profile``)."""
+    ``profile_dir`` (the run's folder) it also writes the discovery profile above into that
+    folder and names it, unless the environment has DDS settings of its own
+    (``uses_own_dds_profile``)."""
     env = dict(os.environ if base is None else base)
     env.update(LOCAL_DISCOVERY)
     env['ROS_DOMAIN_ID'] = str(domain)

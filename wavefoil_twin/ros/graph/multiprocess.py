@@ -102,11 +102,11 @@ NODE_INTERFACES = ('rcl_interfaces/msg/ParameterEvent', 'rcl_interfaces/msg/Log'
                    'type_description_interfaces/srv/GetTypeDescription')
 
 
-def preload_for_fork(steppers: Sequence) -> None:
+def preload_for_fork(steppers: Sequence, recording: bool) -> None:
     """Load, in the launcher before it forks, what every node would load for itself after
-    the fork: the type support of each message and service the graph's nodes use, and the
-    rosbags type store the recorder serializes with. Ten processes loading the same
-    libraries at once on two cores cost each of them up to a second of start-up."""
+    the fork: the type support of each message and service the graph's nodes use, and (when
+    ``recording``) the rosbags type store the recorder serializes with. Ten processes loading
+    the same libraries at once on two cores cost each of them up to a second of start-up."""
     from rclpy.type_support import check_for_type_support
 
     from wavefoil_twin.bags.rosbag2 import _typestore
@@ -115,7 +115,8 @@ def preload_for_fork(steppers: Sequence) -> None:
         t.type_name for t in (*EXTRA_TOPICS, *NAV_TOPICS)} | set(NODE_INTERFACES)
     for name in sorted(names):
         check_for_type_support(message_class(name))
-    _typestore()
+    if recording:
+        _typestore()
 
 
 def fork_spawn(name: str, module: str, ros_args: list[str], *, env: dict,
@@ -216,7 +217,7 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
         try:
             remap = ['-r', f'__ns:={namespace}'] if namespace else []
             if may_fork():
-                preload_for_fork(steppers)
+                preload_for_fork(steppers, recording=bag_dir is not None)
             for name, module, _ in plan:
                 children.append(start_node(name, module, ['-r', f'__node:={name}', *remap,
                                                      '--params-file', str(params_file)],
