@@ -328,3 +328,37 @@ def load_sweep_dict(raw, folder):
     path = folder / 'sweep.yaml'
     path.write_text(yaml.safe_dump(raw))
     return load_sweep(path)
+
+
+def test_workers_read_the_hull_table_kept_between_runs(tmp_path, monkeypatch):
+    """A worker reads its hull's table from the folder kept between runs: a table planted
+    there with a3 5 % larger moves the sweep's result, and the unchanged one gives the result
+    of a table computed afresh."""
+    import numpy as np
+
+    from wavefoil_twin.sim import model
+    monkeypatch.setenv(model.CACHE_ENV, str(tmp_path / 'cache'))
+    one = {**SWEEP, 'name': 'one_case', 'parameters': {'waves.frequency_hz': [0.65]},
+           'run': {'duration_s': 2.0, 'settle_s': 1.0}, 'combine': 'cross', 'plots': []}
+    path = tmp_path / 'one_case.yaml'
+    path.write_text(yaml.safe_dump(one, sort_keys=False))
+
+    def speed(out: str) -> float:
+        run_sweep(load_sweep(path), out_dir=tmp_path / out, workers=1, progress=False)
+        (row,) = table(tmp_path / out)
+        assert row['status'] == 'ok', row['error']
+        return row['mean_speed_m_s']
+
+    first = speed('first')
+    (cached,) = model.shared_cache_dir().glob('strip_*.npz')
+    cfg = load_config('fleur', ['waves.ramp_periods=2', 'simulation.duration_s=2.0',
+                                'simulation.settle_s=1.0', 'waves.frequency_hz=0.65'])
+    monkeypatch.setenv(model.CACHE_ENV, '')          # computed here, in memory only
+    model._STRIPS.clear()
+    assert simulate(cfg)[1]['mean_speed_m_s'] == first
+    with np.load(cached) as data:
+        planted = {k: data[k] for k in data.files}
+    planted['a3'] = planted['a3'] * 1.05
+    np.savez(cached, **planted)
+    monkeypatch.setenv(model.CACHE_ENV, str(tmp_path / 'cache'))
+    assert speed('planted') != first

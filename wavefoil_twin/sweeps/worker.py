@@ -2,7 +2,10 @@
 
 Each worker process keeps the hull's strip-theory table of the last few hulls it built
 (``sim.model.strip_theory``, which every run uses): the table depends on the hull and
-environment sections only, and the cases of a sweep mostly share one hull.
+environment sections only, and the cases of a sweep mostly share one hull. The tables are
+also read from and written to the folder kept between runs (``sim.model.shared_cache_dir``,
+as graph runs do): the driver's probe computes a hull's table once, and each worker reads it
+back (the same float64 values) instead of spending ~2 s computing it again.
 """
 from __future__ import annotations
 
@@ -18,6 +21,7 @@ from typing import Mapping, Sequence
 
 from wavefoil_twin.errors import is_number
 from wavefoil_twin.sim.config import set_dotted
+from wavefoil_twin.sim.model import shared_cache_dir, strip_cache_dir
 from wavefoil_twin.sim.runs import simulate
 from wavefoil_twin.sweeps.cases import Case
 from wavefoil_twin.sweeps.metrics import lookup
@@ -57,7 +61,7 @@ def probe_summary(cfg: Mapping) -> dict:
     dt = float((probe.get('simulation') or {}).get('dt_s', 0.01))
     set_dotted(probe, 'simulation.duration_s', 5 * dt)
     set_dotted(probe, 'simulation.settle_s', 0.0)
-    with captured_logs(), warnings.catch_warnings():
+    with captured_logs(), warnings.catch_warnings(), strip_cache_dir(shared_cache_dir()):
         warnings.simplefilter('ignore')
         return simulate(probe)[1]
 
@@ -93,7 +97,8 @@ def run_case(task: Mapping) -> dict:
     with captured_logs() as messages, warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter('always')
         try:
-            _, summary = simulate(task['config'])
+            with strip_cache_dir(shared_cache_dir()):
+                _, summary = simulate(task['config'])
         except Exception as exc:          # noqa: BLE001 -- recorded, the sweep goes on
             row.update(status='failed', error=f'{type(exc).__name__}: {exc}')
         if summary is not None and not summary['complete']:
