@@ -91,3 +91,32 @@ def test_the_shared_cache_folder_follows_the_environment(monkeypatch, tmp_path):
     monkeypatch.delenv(model.CACHE_ENV)
     monkeypatch.setenv('XDG_CACHE_HOME', str(tmp_path / 'xdg'))
     assert model.shared_cache_dir().parent == tmp_path / 'xdg' / 'wavefoil_twin'
+
+
+def test_the_console_script_reads_the_table_kept_between_runs(tmp_path):
+    """`wavefoil-twin simulate` writes the hull's table into the shared folder, and a later
+    run reads it back: a table planted there with a3 5 % larger moves its result."""
+    import json
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    env = {**os.environ, model.CACHE_ENV: str(tmp_path / 'cache')}
+
+    def speed() -> float:
+        out = subprocess.run([sys.executable, '-m', 'wavefoil_twin.cli.main', 'simulate',
+                              'fleur', '--duration', '2', '--json'], cwd=root, env=env,
+                             capture_output=True, text=True, timeout=300,
+                             stdin=subprocess.DEVNULL)
+        assert out.returncode == 0, out.stderr
+        return json.loads(out.stdout)['mean_speed_m_s']
+
+    first = speed()
+    [file] = (tmp_path / 'cache').glob('strip_tables-*/strip_*.npz')
+    assert speed() == first                                   # read back: the same run
+    with np.load(file) as data:
+        stored = dict(data)
+    np.savez(file, **{**stored, 'a3': 1.05 * stored['a3']})
+    assert speed() != first

@@ -99,10 +99,15 @@ def main(argv=None) -> int:
 
 def console_main() -> int:
     """The ``wavefoil-twin`` console script: ``main`` in a process of its own, where the
-    process layout may fork its nodes (``ros.graph.FORK_NODES``)."""
+    process layout may fork its nodes (``ros.graph.FORK_NODES``), and where every command
+    reads and writes the hull tables kept between runs (``sim.model.shared_cache_dir``): a
+    later ``simulate`` or ``mission`` of the same hull reads its table back (the same float64
+    values) instead of computing it again (FLEUR's: ~2 s)."""
     from wavefoil_twin.ros import graph
+    from wavefoil_twin.sim.model import shared_cache_dir, strip_cache_dir
     graph.FORK_NODES = True
-    return main()
+    with strip_cache_dir(shared_cache_dir()):
+        return main()
 
 
 if __name__ == '__main__':
