@@ -94,7 +94,7 @@ def with_outside_node(tmp_path, argv, log_name, **graph):
                                        stderr=subprocess.STDOUT, env=env, start_new_session=True)
         try:
             thread = threading.Thread(target=lambda: result.update(run_graph(
-                FLEUR, domain_id=domain, dt_s=0.01, max_wall_s=90, **graph)))
+                FLEUR, domain_id=domain, dt_s=0.01, **{'max_wall_s': 90, **graph})))
             thread.start()
             thread.join(120)
         finally:
@@ -147,6 +147,28 @@ def test_a_silent_outside_node_ends_the_run_naming_it(tmp_path):
     assert s['steps'] == 49 and len(s['timeseries'].t_s) == 51   # acked up to t(49)
     assert bag_info(tmp_path / 'bag')['message_count'] > 0
     assert time.monotonic() - t0 < 90
+
+
+def test_a_wall_limit_before_the_start_names_the_nodes_the_clock_waits_for(tmp_path):
+    """No outside node joins: the graph's nodes hold t = 0 but the clock never starts, and the
+    wall-time limit's error says whose t = 0 output it was waiting for: the pilot's ack, and
+    the recorder's progress, which waits for the ack too."""
+    s = run_graph(FLEUR, layout='single', duration_s=1.0, dt_s=0.01, wait_for=['pilot'],
+                  max_wall_s=4, run_dir=tmp_path / 'run')
+    assert s['error'] == ('run exceeded max_wall_s=4 s; the clock had not started: no t=0 '
+                          'output from pilot, recorder')
+
+
+def test_a_wall_limit_names_the_tick_and_the_node_the_clock_waits_for(tmp_path):
+    """Processes (the clock's status file): the outside node stops acknowledging at t = 0.5 s
+    and the step timeout is longer than the run may take, so the wall-time limit ends the
+    run; its error says the clock had sent tick 50 (the pilot acknowledged t(49)) and was
+    waiting for the pilot alone (the recorder may lag 32 steps)."""
+    s = with_outside_node(tmp_path, ['pilot', '-1', 'recovery', str(5 * 10**8)], 'pilot.log',
+                          layout='processes', duration_s=20.0, run_dir=tmp_path / 'run',
+                          wait_for=['pilot'], step_timeout_s=60.0, max_wall_s=20)
+    assert s['error'] == ('run exceeded max_wall_s=20 s; the clock had sent tick 50 and was '
+                          'waiting for pilot')
 
 
 def test_a_namespaced_graph_keeps_the_global_clock(tmp_path):

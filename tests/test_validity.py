@@ -2,6 +2,7 @@
 say where they leave the range."""
 import math
 
+import numpy as np
 import pytest
 
 from wavefoil_twin.sim import validity
@@ -33,13 +34,15 @@ def test_celerity_and_steepness_obey_the_dispersion_relation(sea):
     assert s['steepness'] == pytest.approx(height * k / (2.0 * math.pi), rel=1e-12)
 
 
-def _assess(speed, *, heading='following', force=100.0, emerged=0.0, tp=6.5, hs=0.8):
+def _assess(speed, *, heading='following', force=100.0, emerged=0.0, tp=6.5, hs=0.8,
+            pitched=0.0):
     return validity.assess(
         mean_speed_m_s=speed, length_m=5.0, g_m_s2=G,
         sea={'type': 'jonswap', 'significant_height_m': hs, 'peak_period_s': tp,
              'heading': heading},
         surge_force_amplitude_n=force, resistance_n=lambda u: 10.0 * u * u,
-        emerged_fractions={'fwd': emerged, 'aft': 0.0})
+        emerged_fractions={'fwd': emerged, 'aft': 0.0},
+        large_pitch_fractions={'fwd': pitched, 'aft': 0.0})
 
 
 def test_a_run_inside_every_range_lists_nothing():
@@ -52,6 +55,8 @@ def test_a_run_inside_every_range_lists_nothing():
     ({'speed': 3.0}, 'Froude number 0.43 above 0.4'),
     ({'speed': 0.5, 'hs': 2.5, 'tp': 3.0}, 'wave steepness 0.178 above 0.067'),
     ({'speed': 0.5, 'emerged': 0.05}, 'foil fwd out of the water 5.0 %'),
+    ({'speed': 0.5, 'pitched': 0.05}, 'foil fwd pitched beyond 45 deg 5.0 % of the time '
+                                      '(thesis 3.3.2: theta < pi/4'),
     ({'speed': 0.5, 'tp': 3.0, 'force': 300.0}, 'surf-riding possible')])
 def test_each_check_names_its_figure(kwargs, words):
     v = _assess(kwargs.pop('speed'), **kwargs)
@@ -71,6 +76,14 @@ def test_surf_riding_needs_the_surge_force_to_hold_the_hull_at_the_wave_speed():
     assert sr['imo_threshold_m_s'] == pytest.approx(1.8 * math.sqrt(5.0) * 1852 / 3600)
 
 
+@pytest.mark.parametrize('fraction, ok', [(0.01, True), (0.0101, False)])
+def test_a_foil_may_pitch_beyond_the_small_pitch_limit_one_percent_of_the_time(fraction, ok):
+    """Thesis 3.3.2, criterion 2: theta < pi/4; as for emergence, 1 % of the time is let
+    through (an irregular sea's rare large pitch)."""
+    assert validity.SMALL_PITCH_MAX_RAD == math.pi / 4.0
+    assert _assess(0.5, pitched=fraction)['foil_pitch']['fwd']['ok'] is ok
+
+
 def test_the_tank_run_is_inside_the_range():
     _, summary = simulate(load_config('fleur', ['simulation.duration_s=30',
                                                 'simulation.settle_s=15']))
@@ -79,6 +92,7 @@ def test_the_tank_run_is_inside_the_range():
     assert v['froude_number']['value'] == pytest.approx(
         summary['mean_speed_m_s'] / math.sqrt(G * 2.27), rel=1e-3)
     assert v['surf_riding']['note'] == 'no surf-riding: the waves do not come from astern'
+    assert {f: c['value'] for f, c in v['foil_pitch'].items()} == {'fwd': 0.0, 'aft': 0.0}
 
 
 def test_surf_riding_is_checked_in_following_seas_given_by_a_relative_heading():
@@ -154,4 +168,24 @@ def test_free_surging_in_following_seas_leaves_the_range():
     c = s['validity']['surging']
     assert not c['ok'] and c['mean_wave_surge_force_n'] > 0.0
     assert any(line.startswith('surging: the mean wave surge force')
+               for line in s['validity']['outside'])
+
+
+def test_steep_head_seas_pitch_the_foils_beyond_the_thesis_limit():
+    """Hs 2.5 m, Tp 5 s head seas (the sea-state grid's steepest, foil pitch significant
+    amplitudes about 50-80 deg there): the foils swing beyond pi/4 for more than 1 % of the
+    time, the fraction is the settled samples' count, and the summary says so."""
+    from wavefoil_twin.sim.metrics import settled
+    cfg = load_config('autonaut', SEA_5M[:2] + [
+        'waves.significant_height_m=2.5', 'waves.peak_period_s=5.0',
+        'waves.relative_heading_deg=180', 'waves.n_components=150', 'waves.seed=18',
+        'simulation.dt_s=0.02', 'simulation.duration_s=160', 'simulation.settle_s=60'])
+    ts, s = simulate(cfg)
+    sel = settled(ts.t_s, 60.0)
+    for foil in ('fwd', 'aft'):
+        expected = float(np.mean(np.abs(ts[f'foil.{foil}.pitch_rad'][sel]) > math.pi / 4))
+        assert s['foils'][foil]['large_pitch_fraction'] == expected
+        assert s['validity']['foil_pitch'][foil]['value'] == expected
+    assert s['validity']['foil_pitch']['fwd']['value'] > 0.01
+    assert any(line.startswith('foil fwd pitched beyond 45 deg')
                for line in s['validity']['outside'])

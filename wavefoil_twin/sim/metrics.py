@@ -18,6 +18,8 @@ run or leg after its transient):
 - ``froude_number``: the mean speed over sqrt(g L), L the hull's waterline (station) length;
 - ``mean_wave_resistance_n``: the mean over the window of the calm-water wave-making resistance
   R_W(U) at each sample's speed, from the table the hull itself uses (core/wave_resistance.py).
+- a foil's ``large_pitch_fraction``: the fraction of the window's samples in which its pitch
+  relative to the hull was beyond pi/4, the thesis' small-pitch limit (sim/validity.py);
 - a foil's ``near_surface_fraction`` and ``emerged_fraction``: the fraction of the window's
   samples (of its time: the steps are uniform) in which the foil's quarter chord was less than
   one chord below the local free surface, and in which it was out of the water (wetted fraction
@@ -41,6 +43,7 @@ import numpy as np
 
 from wavefoil_twin.core.frames import compass_from_yaw_deg
 from wavefoil_twin.core.signals import HULL, foil_signals
+from wavefoil_twin.sim.validity import SMALL_PITCH_MAX_RAD
 
 FLAT = 1e-12         # an amplitude below this (in the signal's unit) has no phase
 
@@ -197,7 +200,8 @@ def hull_motion(ts, sel: np.ndarray, omega_rad_s: float) -> dict:
 
 
 def foil_motion(ts, sel: np.ndarray, foil: str, omega_rad_s: float) -> dict:
-    """One foil's amplitudes, flapping phase, mean thrust and RMS angle of attack."""
+    """One foil's amplitudes, flapping phase, mean thrust, RMS angle of attack and the time
+    fraction it pitched beyond the thesis' small-pitch limit."""
     t = ts.t_s[sel]
     pitch = ts[foil_signals(foil).pitch_rad][sel]
     heave = ts[foil_signals(foil).z_m][sel]
@@ -211,6 +215,8 @@ def foil_motion(ts, sel: np.ndarray, foil: str, omega_rad_s: float) -> dict:
         'rms_angle_of_attack_deg': math.degrees(float(np.sqrt(np.mean(aoa ** 2)))),
         'relative_heave_amplitude_m': amplitude(t, ts[foil_signals(foil).relative_heave_m][sel],
                                                 omega_rad_s),
+        'large_pitch_fraction': float(np.mean(np.abs(pitch) > SMALL_PITCH_MAX_RAD))
+        if pitch.size else math.nan,
     }
 
 
@@ -241,6 +247,8 @@ DEFINITIONS: Mapping[str, str] = {
                              'less than one chord below the local free surface',
     'emerged_fraction': "fraction of the settled window's time a foil was out of the water "
                         '(wetted fraction below 1/2)',
+    'large_pitch_fraction': "fraction of the settled window's time a foil's pitch relative to "
+                            'the hull was beyond pi/4 (thesis 3.3.2)',
     'distance_m': 'net distance through the water along the initial heading, + ahead',
     'track': 'final position over ground (east, north of the start) and the path lengths '
              'over ground and through the water of the whole run',

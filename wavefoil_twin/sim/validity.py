@@ -12,6 +12,9 @@ checks a run failed, for summaries and mission reports.
   (DNV-RP-C205, 2010, sec. 3.5.5.4: the steepest seas that occur).
 - Foil emergence: each foil out of the water at most 1 % of the time (the lift, added mass and
   Theodorsen terms are those of a submerged foil).
+- Foil pitch: each foil pitched beyond pi/4 (relative to the hull) at most 1 % of the time. The
+  thesis' section 3.3.2 (criterion 2) asks for small foil pitch angles, theta < pi/4: its
+  linear lift has no dynamic stall or hysteresis, which dominate at large pitch.
 - Headway: a settled mean speed astern of at most 0.05 m/s. The strip theory's speed terms and
   the foils (pivoted at their leading edges, the flow from ahead) assume headway; astern a
   spring-held foil turns round. In head seas too steep for the foils' thrust (beyond breaking,
@@ -42,6 +45,8 @@ from typing import Callable, Mapping
 FROUDE_MAX = 0.4
 REGULAR_STEEPNESS_MAX = 1.0 / 7.0
 EMERGED_FRACTION_MAX = 0.01
+SMALL_PITCH_MAX_RAD = math.pi / 4.0    # thesis 3.3.2, criterion 2: theta < pi/4
+LARGE_PITCH_FRACTION_MAX = 0.01       # time fraction a foil may pitch beyond it
 FAST_FRACTION_MAX = 0.01          # time fraction the surge speed may spend above FROUDE_MAX
 SURGING_SHARE_MAX = 0.1           # |mean wave surge force| / mean resistance
 STERNWAY_MAX_M_S = 0.05           # a settled mean speed astern beyond this leaves the range
@@ -88,7 +93,8 @@ def _check(value: float, limit: float, source: str) -> dict:
 def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: float,
            surge_force_amplitude_n: float, resistance_n: Callable[[float], float],
            emerged_fractions: Mapping[str, float], heading: str | None = None,
-           surging: Mapping[str, float] | None = None) -> dict:
+           surging: Mapping[str, float] | None = None,
+           large_pitch_fractions: Mapping[str, float] | None = None) -> dict:
     """The validity checks of one run or leg.
 
     Parameters
@@ -115,11 +121,15 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
         ``fast_fraction`` (time fraction above Fn 0.4), ``peak_speed_m_s`` [m/s],
         ``peak_froude``, ``encounter_frequency_rad_s`` and ``window_s`` [s]
         (``surging_figures``); None: no ``surging`` and ``speed_peaks`` checks.
+    large_pitch_fractions : mapping of str to float or None
+        Per foil, the fraction of the settled time its pitch relative to the hull was beyond
+        ``SMALL_PITCH_MAX_RAD``; None: no foils to check.
 
     Returns
     -------
     dict
-        ``froude_number``, ``wave_steepness``, ``foil_emergence`` (per foil), ``headway``
+        ``froude_number``, ``wave_steepness``, ``foil_emergence`` and ``foil_pitch`` (per
+        foil), ``headway``
         (the value is -U), ``surf_riding``, and with ``surging`` the ``surging`` and
         ``speed_peaks`` checks, each with value, limit, ok and source; ``outside``: one line
         per failed check.
@@ -135,6 +145,9 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
                                  == 'regular' else 'DNV-RP-C205 3.5.5.4'),
         'foil_emergence': {f: _check(v, EMERGED_FRACTION_MAX, 'submerged-foil model')
                            for f, v in emerged_fractions.items()},
+        'foil_pitch': {f: _check(v, LARGE_PITCH_FRACTION_MAX,
+                                 'thesis 3.3.2: theta < pi/4, linear lift without dynamic stall')
+                       for f, v in (large_pitch_fractions or {}).items()},
         # the strip theory's speed terms and the foils, pivoted at their leading edges with
         # the flow from ahead, assume headway; astern a spring-held foil turns round
         'headway': _check(-U, STERNWAY_MAX_M_S,
@@ -156,6 +169,10 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
     for f, c in out['foil_emergence'].items():
         if not c['ok']:
             outside.append(f"foil {f} out of the water {100 * c['value']:.1f} % of the time")
+    for f, c in out['foil_pitch'].items():
+        if not c['ok']:
+            outside.append(f"foil {f} pitched beyond 45 deg {100 * c['value']:.1f} % of the "
+                           f"time ({c['source']})")
     if out['surf_riding']['possible']:
         outside.append(out['surf_riding']['note'])
     if 'surging' in out and not out['surging']['ok']:
@@ -266,4 +283,6 @@ def assess_settled(ts, sel, summary: Mapping, hull, sea: Mapping) -> dict:
         resistance_n=hull.calm_water_resistance_n,
         emerged_fractions={f: m['emerged_fraction'] for f, m in summary['foils'].items()
                            if 'emerged_fraction' in m},
+        large_pitch_fractions={f: m['large_pitch_fraction']
+                               for f, m in summary['foils'].items()},
         heading=sea_axis(sea, hull.p.initial_yaw_rad)[0], surging=surging)

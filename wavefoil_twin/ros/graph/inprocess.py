@@ -16,7 +16,7 @@ from wavefoil_twin.ros.nodes import navigation
 from wavefoil_twin.ros.nodes.factory import make_node
 from wavefoil_twin.ros.nodes.recorder import RecorderNode
 from wavefoil_twin.ros.nodes.runner import events_executor
-from wavefoil_twin.ros.nodes.sim_clock import SimClockNode
+from wavefoil_twin.ros.nodes.sim_clock import WALL_LIMIT, SimClockNode, where_it_stood
 from wavefoil_twin.ros.topics import node_name
 
 
@@ -77,7 +77,7 @@ def run_in_process(steppers: Sequence, *, domain: int, common: dict, clock: dict
                 error = '; '.join(failed)
                 break
             if deadline is not None and time.monotonic() > deadline:
-                error = f'run exceeded max_wall_s={max_wall_s} s'
+                error = f'{WALL_LIMIT}{max_wall_s} s'
                 break
             if stop is not None and stop.is_set():
                 error = 'stopped by the caller'
@@ -86,6 +86,8 @@ def run_in_process(steppers: Sequence, *, domain: int, common: dict, clock: dict
                 error = f'interrupted by {signals.received}'
                 break
         status = sim_clock.status()
+        if error is not None and error.startswith(WALL_LIMIT):
+            error += where_it_stood(status)
         error = error or status['error']
     except (KeyboardInterrupt, ExternalShutdownException):
         status, error = (sim_clock.status() if 'sim_clock' in locals() else {}), 'interrupted'

@@ -22,6 +22,7 @@ from wavefoil_twin.ros.graph.supervisor import Child, child_setup, spawn, stop_a
 from wavefoil_twin.ros.nodes import navigation
 from wavefoil_twin.ros.nodes.factory import executable
 from wavefoil_twin.ros.nodes.runner import CaughtSignals
+from wavefoil_twin.ros.nodes.sim_clock import WALL_LIMIT, where_it_stood
 from wavefoil_twin.ros.topics import EXTRA_TOPICS, NAV_TOPICS, build_topics, node_name
 
 PACKAGE_ROOT = str(Path(__file__).resolve().parents[3])
@@ -237,12 +238,14 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
                         error = '; '.join(f'node {c.name} {how_it_ended(c)}:\n'
                                           f'{tail(c.log_path)}' for c in dead)
                     elif deadline is not None and time.monotonic() > deadline:
-                        error = f'run exceeded max_wall_s={max_wall_s} s'
+                        error = f'{WALL_LIMIT}{max_wall_s} s'
                     else:
                         time.sleep(0.02)
         finally:
             stop_all(children)
     clock_status = _read_json(status_dir / 'sim_clock.json') or {}
+    if error is not None and error.startswith(WALL_LIMIT):
+        error += where_it_stood(clock_status)
     if error is None and clock_status.get('error'):
         error = clock_status['error']
     if error is None and not clock_status:

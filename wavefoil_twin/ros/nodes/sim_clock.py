@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import time
 from collections import Counter
-from typing import Sequence
+from typing import Mapping, Sequence
 
 from rclpy.node import Node
 from rclpy.task import Future
@@ -231,12 +231,25 @@ class SimClockNode(Node):
         self.wall_end = time.monotonic()
         self.finished.set_result(error is None)
 
+    def waiting_for(self) -> list[str]:
+        """The nodes the clock waits for now: before the first step, those without a t = 0
+        output; then those the barrier for the next tick (or, after the last, for the run's
+        end) still lacks. Empty while a realtime clock only waits for the wall clock."""
+        if self.wall_first_step is None:
+            return sorted(n for n, k in self.seen.items() if k < 0)
+        return sorted(n for n, k in self.seen.items() if k < self.n - self._window[n]
+                      or (self.n == self.n_steps and k < self.n))
+
     def status(self) -> dict:
-        """Steps done, wall time of the stepping, failure and missing nodes."""
+        """Steps done, wall time of the stepping, failure and missing nodes, and where the
+        clock stands: the last tick it sent, whether every node held t = 0 (``started``) and
+        the nodes it was waiting for (``waiting_for``)."""
         start = self.wall_first_step or self.wall_start
         wall = (self.wall_end or time.monotonic()) - start
         steps = min(min(self.seen.values(), default=0), self.n_steps)
         return {'node': self.get_name(), 'steps': max(steps, 0), 'n_steps': self.n_steps,
+                'tick': self.n, 'started': self.wall_first_step is not None,
+                'waiting_for': self.waiting_for(),
                 'dt_s': self.dt_s, 'sim_s': max(steps, 0) * self.dt_s, 'wall_s': wall,
                 'completed': self.failed is None and steps >= self.n_steps,
                 'error': self.failed, 'missing': self.missing, 'mode':
@@ -247,6 +260,21 @@ class SimClockNode(Node):
         path = self.get_parameter('status_file').value
         if path:
             write_json(path, self.status())
+
+
+WALL_LIMIT = 'run exceeded max_wall_s='     # how a launcher's wall-time limit error begins
+
+
+def where_it_stood(status: Mapping) -> str:
+    """A clock status (``SimClockNode.status``) as the clause a launcher adds to an error that
+    ended the run from outside (a wall-time limit, a signal), naming what the clock waited
+    for; '' for no status."""
+    if not status or 'tick' not in status:
+        return ''
+    waiting = ', '.join(status['waiting_for']) or 'no node (pacing to the wall clock)'
+    if not status['started']:
+        return f'; the clock had not started: no t=0 output from {waiting}'
+    return f"; the clock had sent tick {status['tick']} and was waiting for {waiting}"
 
 
 def main(args=None) -> int:
