@@ -129,3 +129,41 @@ def test_jazzy_bag_still_decodes_everywhere(bag):
         got = [m for _, _, _, m in make_reader(f, decoder_factories=[
             decoder.DecoderFactory()]).iter_decoded_messages()]
     assert len(got) == 6
+
+
+def _rosbags_dump(doc: dict) -> str:
+    """YAML as rosbags' writer dumps a bag's metadata (ruamel, safe, block style)."""
+    from io import StringIO
+
+    from ruamel.yaml import YAML
+    dumper = YAML(typ='safe')
+    dumper.default_flow_style = False
+    out = StringIO()
+    dumper.dump(doc, out)
+    return out.getvalue()
+
+
+@pytest.mark.parametrize('custom', [
+    None, {'wavefoil_twin.time_base': 'sim'}, {'note': 'two\nlines: ros_distro: rosbags'},
+    {'ros_distro': 'rosbags'}, {'text': 'x\nros_distro: rosbags\n'}])
+@pytest.mark.parametrize('top_key', [True, False])
+def test_the_distro_line_is_set_as_a_yaml_round_trip_sets_it(custom, top_key, monkeypatch):
+    """metadata.yaml (under the top key) and the MCAP record (without it, stripped): the text
+    edit gives the round trip's text, also where custom data holds look-alike lines."""
+    from wavefoil_twin.bags import rosbag2
+    from wavefoil_twin.bags.rosbag2 import _round_trip_ros_distro, as_ros_distro
+    info = {'version': 9, 'storage_identifier': 'mcap', 'relative_file_paths': ['bag.mcap'],
+            'duration': {'nanoseconds': 10**9}, 'message_count': 3,
+            'topics_with_message_count': [{'topic_metadata': {
+                'name': '/clock', 'type': 'rosgraph_msgs/msg/Clock',
+                'offered_qos_profiles': '- history: 1\n  depth: 64\n'}, 'message_count': 3}],
+            'custom_data': custom, 'ros_distro': 'rosbags'}
+    text = _rosbags_dump({'rosbag2_bagfile_information': info}) if top_key \
+        else _rosbags_dump(info).strip()
+    assert as_ros_distro(text) == _round_trip_ros_distro(text)
+    if custom is None or 'wavefoil_twin.time_base' in custom:     # what the recorder writes
+        monkeypatch.setattr(rosbag2, '_round_trip_ros_distro', None)   # the text edit alone
+        assert as_ros_distro(text) == _round_trip_ros_distro(text)
+    loaded = yaml.safe_load(as_ros_distro(text))
+    loaded = loaded['rosbag2_bagfile_information'] if top_key else loaded
+    assert loaded == {**info, 'ros_distro': ROS_DISTRO}

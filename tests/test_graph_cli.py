@@ -2,6 +2,7 @@
 node starts, one exit-status table (0, 2, 3, 130, 143), signals handled alike in both layouts,
 and the run directory removed or kept in the bag."""
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -13,6 +14,7 @@ from rosbags.rosbag2 import Reader
 from test_graph_supervision import wait_for_bag
 
 from wavefoil_twin.bags.rosbag2 import bag_info
+from wavefoil_twin.ros.graph.domain import domain_lock, lock_dir
 from wavefoil_twin.ros.graph.launcher import GRAPH_FILE, RUN_DIR_NAME
 from wavefoil_twin.ros.graph.supervisor import group_members
 
@@ -20,10 +22,10 @@ ROOT = Path(__file__).resolve().parents[1]
 TOY = ['toy', '--model', 'toy_model:build']
 
 
-def cli(*args, cwd, timeout=120) -> subprocess.CompletedProcess:
+def cli(*args, cwd, timeout=120, env=None) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, '-m', 'wavefoil_twin.cli.main', *args], cwd=cwd,
                           capture_output=True, text=True, timeout=timeout,
-                          stdin=subprocess.DEVNULL)
+                          stdin=subprocess.DEVNULL, env=env)
 
 
 def no_tracebacks(proc) -> None:
@@ -105,11 +107,18 @@ def test_a_non_finite_node_process_exits_3(tmp_path):
 
 
 def test_a_run_that_succeeds_leaves_no_run_directory(tmp_path):
-    before = set(Path('/tmp').glob('wavefoil_graph_*'))
-    proc = cli('graph', *TOY, '--duration', '0.5', '--bag', str(tmp_path / 'bag'), cwd=ROOT)
+    """The run directory is made in the temporary folder, a private one here (the other
+    tests' runs make theirs in /tmp meanwhile), and removed when the run succeeds. The
+    private folder would hold the run's own domain locks, so the domain is one this process
+    holds in the shared folder."""
+    temp = tmp_path / 'temp'
+    temp.mkdir()
+    with domain_lock() as domain:
+        proc = cli('graph', *TOY, '--duration', '0.5', '--bag', str(tmp_path / 'bag'),
+                   '--domain-id', str(domain), cwd=ROOT, env={**os.environ, 'TMPDIR': str(temp)})
     assert proc.returncode == 0, proc.stderr
     assert 'removed (the run succeeded)' in proc.stdout
-    assert set(Path('/tmp').glob('wavefoil_graph_*')) <= before
+    assert [p.name for p in temp.iterdir()] == [lock_dir().name]   # its temporary folder
     assert sorted(p.name for p in (tmp_path / 'bag').iterdir()) == [
         'bag.mcap', GRAPH_FILE, 'metadata.yaml']
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import csv
 import importlib
 import os
+import re
 import shutil
 import struct
 import tempfile
@@ -118,8 +119,27 @@ def to_rosbags_qos(qos: QoSProfile) -> Qos:
         avoid_ros_namespace_conventions=qos.avoid_ros_namespace_conventions)
 
 
+# the line rosbags' writer dumps (rosbags/rosbag2/writer.py), under the top key or alone
+_ROSBAGS_DISTRO = re.compile(r'^( *)ros_distro: rosbags$', re.MULTILINE)
+
+
 def as_ros_distro(metadata_text: str) -> str:
-    """rosbags' metadata YAML (with or without its top key) saying ``ros_distro: jazzy``."""
+    """rosbags' metadata YAML (with or without its top key) saying ``ros_distro: jazzy``.
+
+    rosbags dumps the document with the safe dumper and block style, as a round trip through
+    that dumper would, so the one ``ros_distro: rosbags`` line at the document's own indent is
+    replaced in the text (a round trip of ruamel's pure-Python YAML took most of a bag's
+    0.7 s close); any other text takes the round trip (``_round_trip_ros_distro``).
+    """
+    indent = '  ' if metadata_text.startswith('rosbag2_bagfile_information:') else ''
+    found = _ROSBAGS_DISTRO.findall(metadata_text)
+    if found == [indent]:
+        return _ROSBAGS_DISTRO.sub(f'{indent}ros_distro: {ROS_DISTRO}', metadata_text)
+    return _round_trip_ros_distro(metadata_text)
+
+
+def _round_trip_ros_distro(metadata_text: str) -> str:
+    """``as_ros_distro`` by loading and dumping the YAML."""
     yaml = YAML(typ='safe')
     yaml.default_flow_style = False
     doc = yaml.load(metadata_text)
