@@ -138,3 +138,12 @@ def test_mission_summary_types_summary_json(tmp_path):
     record = wt.MissionSummary.from_dict(summary)
     assert record.to_dict() == summary and list(record.to_dict()) == list(summary)
     assert record.extra == {} and record.legs_completed == 2 and record.backend == 'engine'
+
+
+def test_a_run_directory_may_be_given_as_a_string(tmp_path):
+    """run_dir as str (the annotation's str | PathLike): the single-process layout keeps the
+    vessel's tables under it as the processes layout does its logs."""
+    summary = launcher_run_graph('config/fleur.yaml', layout='single', duration_s=0.05,
+                                 bag_dir=False, run_dir=str(tmp_path / 'run'), max_wall_s=120)
+    assert summary['error'] is None, summary['error']
+    assert summary['run_dir'] == str(tmp_path / 'run')

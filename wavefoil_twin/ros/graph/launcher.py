@@ -153,7 +153,8 @@ def run_graph(cfg_path: str | os.PathLike[str], overrides: Sequence[str] = (), *
               dt_s: float | None = None, bag_dir=None, run_name: str | None = None,
               rate: float = 1.0, step_timeout_s: float = 5.0, startup_timeout_s: float = 60.0,
               model: str = DEFAULT_MODEL, node_params: dict | None = None,
-              max_wall_s: float | None = None, run_dir=None, domain_id: int | None = None,
+              max_wall_s: float | None = None, run_dir: str | os.PathLike[str] | None = None,
+              domain_id: int | None = None,
               namespace: str = '', wait_for: Sequence[str] = (), announce: bool = False,
               stop=None, overwrite: bool = False, live=None,
               start_time: str | None = None) -> dict:
@@ -235,8 +236,9 @@ def _locked_run(cfg_path, overrides, cfg, *, layout, model, bag, run_dir, own_ru
                 stop, live) -> dict:
     """Run on a locked domain; the run directory kept or removed as run_graph says."""
     with domain_lock(domain_id) as domain:
-        if layout == 'processes':
-            run_dir = Path(run_dir or tempfile.mkdtemp(prefix='wavefoil_graph_'))
+        if layout == 'processes' and run_dir is None:
+            run_dir = tempfile.mkdtemp(prefix='wavefoil_graph_')
+        run_dir = None if run_dir is None else Path(run_dir)
         joined = {'domain_id': domain, 'namespace': namespace or '/', 'wait_for': wait_for,
                   'ack_topic': f'{namespace}/{ACK_TOPIC}', 'clock_topic': CLOCK_TOPIC,
                   'ros_automatic_discovery_range': LOCAL_DISCOVERY[
