@@ -166,8 +166,8 @@ def test_a_wall_limit_names_the_tick_and_the_node_the_clock_waits_for(tmp_path):
     waiting for the pilot alone (the recorder may lag 32 steps)."""
     s = with_outside_node(tmp_path, ['pilot', '-1', 'recovery', str(5 * 10**8)], 'pilot.log',
                           layout='processes', duration_s=20.0, run_dir=tmp_path / 'run',
-                          wait_for=['pilot'], step_timeout_s=60.0, max_wall_s=20)
-    assert s['error'] == ('run exceeded max_wall_s=20 s; the clock had sent tick 50 and was '
+                          wait_for=['pilot'], step_timeout_s=60.0, max_wall_s=10)
+    assert s['error'] == ('run exceeded max_wall_s=10 s; the clock had sent tick 50 and was '
                           'waiting for pilot')
 
 
