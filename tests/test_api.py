@@ -141,9 +141,20 @@ def test_mission_summary_types_summary_json(tmp_path):
 
 
 def test_a_run_directory_may_be_given_as_a_string(tmp_path):
-    """run_dir as str (the annotation's str | PathLike): the single-process layout keeps the
-    vessel's tables under it as the processes layout does its logs."""
+    """run_dir as str (the annotation's str | PathLike), here in the single-process layout,
+    which took only a Path before; the summary names it."""
     summary = launcher_run_graph('config/fleur.yaml', layout='single', duration_s=0.05,
                                  bag_dir=False, run_dir=str(tmp_path / 'run'), max_wall_s=120)
     assert summary['error'] is None, summary['error']
     assert summary['run_dir'] == str(tmp_path / 'run')
+
+
+def test_two_runs_in_one_second_get_a_bag_directory_each(tmp_path, monkeypatch):
+    """The default bag directory, bags/<run name>, and bags/<run name>-2 for a second run of
+    the same name (the default name has the second and the pid: two runs a second apart)."""
+    monkeypatch.chdir(tmp_path)
+    for _ in range(2):
+        s = launcher_run_graph(str(ROOT / 'config' / 'fleur.yaml'), layout='single',
+                               duration_s=0.02, run_name='twice', max_wall_s=120)
+        assert s['error'] is None, s['error']
+    assert sorted(p.name for p in (tmp_path / 'bags').iterdir()) == ['twice', 'twice-2']

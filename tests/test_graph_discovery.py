@@ -97,7 +97,8 @@ def test_a_real_participant_loads_the_profile_without_a_parser_error(tmp_path):
 
 def _toy_run(run_dir):
     s = run_graph('', layout='processes', model='toy_model:build', duration_s=0.2, dt_s=0.01,
-                  bag_dir=None, run_dir=run_dir, max_wall_s=60)
+                  bag_dir=run_dir.with_name(f'{run_dir.name}.bag'), run_dir=run_dir,
+                  max_wall_s=60)
     assert s['error'] is None, s['error']
     assert (run_dir / DISCOVERY_PROFILE_FILE).is_file()
     logs = {p.stem: p.read_text() for p in (run_dir / 'logs').glob('*.log')}

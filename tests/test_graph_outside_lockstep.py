@@ -22,6 +22,7 @@ from wavefoil_twin.bags.series import iter_raw
 from wavefoil_twin.errors import TwinConfigError
 from wavefoil_twin.ros.graph.domain import domain_lock, graph_env
 from wavefoil_twin.ros.graph.launcher import GRAPH_FILE, run_graph
+from wavefoil_twin.ros.nodes.sim_clock import wall_limit_error
 
 # processes-layout graphs start their nodes as the console script does (node_forker.py)
 pytestmark = pytest.mark.usefixtures('forked_nodes')
@@ -160,15 +161,30 @@ def test_a_wall_limit_before_the_start_names_the_nodes_the_clock_waits_for(tmp_p
 
 
 def test_a_wall_limit_names_the_tick_and_the_node_the_clock_waits_for(tmp_path):
-    """Processes (the clock's status file): the outside node stops acknowledging at t = 0.5 s
-    and the step timeout is longer than the run may take, so the wall-time limit ends the
-    run; its error says the clock had sent tick 50 (the pilot acknowledged t(49)) and was
-    waiting for the pilot alone (the recorder may lag 32 steps)."""
+    """The outside node stops acknowledging at t = 0.5 s and the step timeout is longer than
+    the run may take, so the wall-time limit ends the run; its error, from the clock's status
+    file (a process per node, forked as the console script starts them), says the clock had
+    sent tick 50 (the pilot acknowledged t(49)) and was waiting for the pilot alone (the
+    recorder may lag 32 steps). The limit counts from the nodes' start: 15 s is several times
+    a loaded machine's start-up and 50 steps."""
     s = with_outside_node(tmp_path, ['pilot', '-1', 'recovery', str(5 * 10**8)], 'pilot.log',
-                          layout='processes', duration_s=20.0, run_dir=tmp_path / 'run',
-                          wait_for=['pilot'], step_timeout_s=60.0, max_wall_s=10)
-    assert s['error'] == ('run exceeded max_wall_s=10 s; the clock had sent tick 50 and was '
+                          layout='processes', duration_s=20.0,
+                          run_dir=tmp_path / 'run', wait_for=['pilot'], step_timeout_s=60.0,
+                          max_wall_s=15)
+    assert s['error'] == ('run exceeded max_wall_s=15 s; the clock had sent tick 50 and was '
                           'waiting for pilot')
+
+
+@pytest.mark.parametrize('status, clause', [
+    ({}, 'the sim clock wrote no status (it was still starting, or was killed)'),
+    ({'tick': 0, 'started': False, 'waiting_for': ['hull_dynamics', 'recorder']},
+     'the clock had not started: no t=0 output from hull_dynamics, recorder'),
+    ({'tick': 7, 'started': True, 'waiting_for': []},
+     'the clock had sent tick 7 and was waiting for no node (pacing to the wall clock)')])
+def test_the_wall_limit_error_reads_the_clock_status(status, clause):
+    """The clause from a status as the clock writes it (JSON), and a note when it wrote none."""
+    status = json.loads(json.dumps(status))
+    assert wall_limit_error(3.0, status) == f'run exceeded max_wall_s=3.0 s; {clause}'
 
 
 def test_a_namespaced_graph_keeps_the_global_clock(tmp_path):

@@ -63,6 +63,9 @@ def test_summary_json_has_legs_totals_and_status(report):
         for f in ('fwd', 'aft'):
             assert leg['foils'][f]['pitch_amplitude_deg'] > 0.0
             assert 'flapping_phase_deg' in leg['foils'][f]
+            # FLEUR's foils stay within the thesis' pi/4, and each leg checks it
+            assert leg['foils'][f]['large_pitch_fraction'] == 0.0
+            assert leg['validity']['foil_pitch'][f]['ok']
             assert {'mean_power_w', 'energy_j'} <= set(leg['pto'][f])
     tot = saved['totals']
     assert tot['sim_time_s'] == pytest.approx(8.0)

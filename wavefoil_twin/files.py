@@ -244,3 +244,13 @@ def label(name: str) -> str:
 def label_dir(base: str | Path, name: str, suffix: str = '') -> Path:
     """``base / label(name) + suffix``: a default output directory that stays under ``base``."""
     return Path(base) / (label(name) + suffix)
+
+
+def unused_dir(path: str | Path) -> Path:
+    """``path``, or ``path-2``, ``path-3``, ... the first that does not exist: a default
+    directory that is new for each run, also for two runs started in the same second."""
+    candidate, k = Path(path), 1
+    while candidate.exists():
+        k += 1
+        candidate = Path(path).with_name(f'{Path(path).name}-{k}')
+    return candidate

@@ -16,7 +16,7 @@ from wavefoil_twin.ros.nodes import navigation
 from wavefoil_twin.ros.nodes.factory import make_node
 from wavefoil_twin.ros.nodes.recorder import RecorderNode
 from wavefoil_twin.ros.nodes.runner import events_executor
-from wavefoil_twin.ros.nodes.sim_clock import WALL_LIMIT, SimClockNode, where_it_stood
+from wavefoil_twin.ros.nodes.sim_clock import SimClockNode, wall_limit_error
 from wavefoil_twin.ros.topics import node_name
 
 
@@ -70,6 +70,7 @@ def run_in_process(steppers: Sequence, *, domain: int, common: dict, clock: dict
         for n in [*nodes, *([recorder] if recorder else []), sim_clock]:
             executor.add_node(n)
         deadline = None if max_wall_s is None else time.monotonic() + max_wall_s
+        timed_out = False
         while not sim_clock.finished.done():
             executor.spin_until_future_complete(sim_clock.finished, timeout_sec=0.2)
             failed = [n.failed for n in nodes if n.failed]
@@ -77,7 +78,7 @@ def run_in_process(steppers: Sequence, *, domain: int, common: dict, clock: dict
                 error = '; '.join(failed)
                 break
             if deadline is not None and time.monotonic() > deadline:
-                error = f'{WALL_LIMIT}{max_wall_s} s'
+                timed_out = True
                 break
             if stop is not None and stop.is_set():
                 error = 'stopped by the caller'
@@ -86,8 +87,8 @@ def run_in_process(steppers: Sequence, *, domain: int, common: dict, clock: dict
                 error = f'interrupted by {signals.received}'
                 break
         status = sim_clock.status()
-        if error is not None and error.startswith(WALL_LIMIT):
-            error += where_it_stood(status)
+        if timed_out:
+            error = wall_limit_error(max_wall_s, status)
         error = error or status['error']
     except (KeyboardInterrupt, ExternalShutdownException):
         status, error = (sim_clock.status() if 'sim_clock' in locals() else {}), 'interrupted'

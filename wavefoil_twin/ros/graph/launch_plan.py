@@ -102,15 +102,10 @@ def default_bag_dir(config_file: str | Path, now: float | None = None,
                     pid: int | None = None) -> Path:
     """A new directory for each launch: bags/<config stem>-<UTC date-time>-<pid>[-k], k = 2,
     3, ... if that one exists already (absolute, so every node reads it alike)."""
-    from wavefoil_twin.files import label_dir
+    from wavefoil_twin.files import label_dir, unused_dir
     stamp = time.strftime('%Y%m%dT%H%M%SZ', time.gmtime(time.time() if now is None else now))
     pid = os.getpid() if pid is None else pid
-    base = label_dir('bags', f'{Path(config_file).stem}-{stamp}-{pid}').absolute()
-    candidate, k = base, 1
-    while candidate.exists():
-        k += 1
-        candidate = base.with_name(f'{base.name}-{k}')
-    return candidate
+    return unused_dir(label_dir('bags', f'{Path(config_file).stem}-{stamp}-{pid}').absolute())
 
 
 def check_bag_dir(path: Path) -> Path:

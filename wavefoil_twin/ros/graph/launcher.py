@@ -31,7 +31,7 @@ from wavefoil_twin.errors import (
     Interrupted,
     TwinConfigError,
 )
-from wavefoil_twin.files import check_output_dir, label_dir, to_json, write_json
+from wavefoil_twin.files import check_output_dir, label_dir, to_json, unused_dir, write_json
 from wavefoil_twin.ros.graph.domain import (
     LOCAL_DISCOVERY,
     check_domain_id,
@@ -202,8 +202,8 @@ def run_graph(cfg_path: str | os.PathLike[str], overrides: Sequence[str] = (), *
     check_clock_arguments(clock)
     run_name = run_name or f'{Path(str(cfg_path)).stem}-{time.strftime("%Y%m%d-%H%M%S")}-' \
                            f'{os.getpid()}'
-    if bag_dir is None:
-        bag_dir = label_dir('bags', run_name)
+    if bag_dir is None:                       # a new directory also for a second run this second
+        bag_dir = unused_dir(label_dir('bags', run_name))
     bag = None if bag_dir is False else str(bag_dir)
     if bag is not None:
         check_bag_dir(bag, overwrite)

@@ -22,7 +22,7 @@ from wavefoil_twin.ros.graph.supervisor import Child, child_setup, spawn, stop_a
 from wavefoil_twin.ros.nodes import navigation
 from wavefoil_twin.ros.nodes.factory import executable
 from wavefoil_twin.ros.nodes.runner import CaughtSignals
-from wavefoil_twin.ros.nodes.sim_clock import WALL_LIMIT, where_it_stood
+from wavefoil_twin.ros.nodes.sim_clock import wall_limit_error
 from wavefoil_twin.ros.topics import EXTRA_TOPICS, NAV_TOPICS, build_topics, node_name
 
 PACKAGE_ROOT = str(Path(__file__).resolve().parents[3])
@@ -213,7 +213,7 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
     env = graph_env(domain, profile_dir=run_dir)
     env['PYTHONPATH'] = PACKAGE_ROOT + (':' + env['PYTHONPATH'] if env.get('PYTHONPATH') else '')
     env.setdefault('RCUTILS_LOGGING_BUFFERED_STREAM', '0')
-    children, error = [], None
+    children, error, timed_out = [], None, False
     with nullcontext(signals) if signals is not None else CaughtSignals() as signals:
         try:
             remap = ['-r', f'__ns:={namespace}'] if namespace else []
@@ -238,14 +238,15 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
                         error = '; '.join(f'node {c.name} {how_it_ended(c)}:\n'
                                           f'{tail(c.log_path)}' for c in dead)
                     elif deadline is not None and time.monotonic() > deadline:
-                        error = f'{WALL_LIMIT}{max_wall_s} s'
+                        timed_out = True
+                        error = wall_limit_error(max_wall_s, {})     # its status is read below
                     else:
                         time.sleep(0.02)
         finally:
             stop_all(children)
     clock_status = _read_json(status_dir / 'sim_clock.json') or {}
-    if error is not None and error.startswith(WALL_LIMIT):
-        error += where_it_stood(clock_status)
+    if timed_out:
+        error = wall_limit_error(max_wall_s, clock_status)
     if error is None and clock_status.get('error'):
         error = clock_status['error']
     if error is None and not clock_status:

@@ -203,14 +203,9 @@ class SimClockNode(Node):
         now = time.monotonic()
         if self.wall_first_step is None:
             if now - self.wall_start > self.startup_timeout_s:
-                late = [n for n, k in self.seen.items() if k < 0]
-                self._fail(late, f'no t=0 output within {self.startup_timeout_s} s')
+                self._fail(self.waiting_for(), f'no t=0 output within {self.startup_timeout_s} s')
             return
-        if now - self._last_tick > self.step_timeout_s:
-            late = [n for n, k in self.seen.items() if k < self.n - self._window[n]
-                    or (self.n == self.n_steps and k < self.n)]
-        else:
-            late = []
+        late = self.waiting_for() if now - self._last_tick > self.step_timeout_s else []
         if late:
             self._fail(late, f'no step output for {self.step_timeout_s} s at step {self.n}')
 
@@ -262,19 +257,16 @@ class SimClockNode(Node):
             write_json(path, self.status())
 
 
-WALL_LIMIT = 'run exceeded max_wall_s='     # how a launcher's wall-time limit error begins
-
-
-def where_it_stood(status: Mapping) -> str:
-    """A clock status (``SimClockNode.status``) as the clause a launcher adds to an error that
-    ended the run from outside (a wall-time limit, a signal), naming what the clock waited
-    for; '' for no status."""
-    if not status or 'tick' not in status:
-        return ''
+def wall_limit_error(max_wall_s: float, status: Mapping) -> str:
+    """The error of a run the launcher ended at its wall-time limit ``max_wall_s`` [s], saying
+    where the clock stood from its status (``SimClockNode.status``; empty: none written)."""
+    error = f'run exceeded max_wall_s={max_wall_s} s'
+    if not status:
+        return error + '; the sim clock wrote no status (it was still starting, or was killed)'
     waiting = ', '.join(status['waiting_for']) or 'no node (pacing to the wall clock)'
     if not status['started']:
-        return f'; the clock had not started: no t=0 output from {waiting}'
-    return f"; the clock had sent tick {status['tick']} and was waiting for {waiting}"
+        return error + f'; the clock had not started: no t=0 output from {waiting}'
+    return error + f"; the clock had sent tick {status['tick']} and was waiting for {waiting}"
 
 
 def main(args=None) -> int:
