@@ -129,10 +129,9 @@ def assess(*, mean_speed_m_s: float, length_m: float, sea: Mapping, g_m_s2: floa
     -------
     dict
         ``froude_number``, ``wave_steepness``, ``foil_emergence`` and ``foil_pitch`` (per
-        foil), ``headway``
-        (the value is -U), ``surf_riding``, and with ``surging`` the ``surging`` and
-        ``speed_peaks`` checks, each with value, limit, ok and source; ``outside``: one line
-        per failed check.
+        foil), ``headway`` (the value is -U), ``surf_riding``, and with ``surging`` the
+        ``surging`` and ``speed_peaks`` checks, each with value, limit, ok and source;
+        ``outside``: one line per failed check.
     """
     from wavefoil_twin.sim.metrics import froude_number
     U = mean_speed_m_s
