@@ -225,7 +225,7 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
                                       env=env, log_dir=log_dir))
             clock_child = children[-1]
             deadline = None if max_wall_s is None else time.monotonic() + max_wall_s
-            while error is None:
+            while error is None and not timed_out:
                 if signals.received:
                     error = f'interrupted by {signals.received}'
                 elif stop is not None and stop.is_set():
@@ -238,8 +238,7 @@ def run_processes(steppers: Sequence, *, domain: int, common: dict, clock: dict,
                         error = '; '.join(f'node {c.name} {how_it_ended(c)}:\n'
                                           f'{tail(c.log_path)}' for c in dead)
                     elif deadline is not None and time.monotonic() > deadline:
-                        timed_out = True
-                        error = wall_limit_error(max_wall_s, {})     # its status is read below
+                        timed_out = True             # the error says where the clock stood
                     else:
                         time.sleep(0.02)
         finally:
