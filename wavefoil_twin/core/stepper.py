@@ -11,6 +11,17 @@ lists the signals it reads in ``input_signals`` and returns exactly ``output_sig
 ``step``. Every output is finite, except those a stepper lists in ``optional_signals``: a command
 that may be absent (no damping command, no speed setpoint) is NaN then, on the wire as in the
 engine, never an in-band number.
+
+Compiled steps. A stepper whose whole step is one compiled kernel also offers
+``compiled_step()``: ``(kind, args)``, or None while its next step needs Python (a crossfade,
+a table rebuilt, a helm to follow). ``kind`` is one of ``COMPILED_KINDS``, the kernels that
+core/macro_kernel.py's loop calls by name: ``<kind>_kernel.whole_step(t_s, dt_s, inputs,
+outputs, args)`` advances from ``t_s`` to ``t_s + dt_s`` with ``inputs`` (float64, in
+``input_signals`` order) held and writes ``outputs`` (float64, in ``output_signals`` order).
+``args`` is a tuple of the stepper's own state arrays, which the kernel updates in place, and
+its constants, with the same numba types for every stepper of a kind. The stepper's ``step``
+makes the same call, so the engine's fused loop, the Python loop and the nodes all compute the
+same doubles.
 """
 from __future__ import annotations
 
@@ -18,6 +29,9 @@ import math
 from typing import Callable, Collection, Mapping, Protocol, Sequence
 
 from wavefoil_twin.errors import IntegrationError
+
+# the steppers with a compiled whole step (module docstring), by their kernel modules' names
+COMPILED_KINDS = ('wave', 'hull', 'foil', 'pto', 'control')
 
 
 class Stepper(Protocol):
