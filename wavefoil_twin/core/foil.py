@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import math
 import operator
+import struct
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -61,77 +62,30 @@ from typing import NamedTuple
 import numpy as np
 
 from wavefoil_twin.core import foil_kernel
-from wavefoil_twin.core.environment import GRAVITY_M_S2, WATER_DENSITY_KG_M3
-from wavefoil_twin.core.foil_data import ALPHA_RAD, CD
+from wavefoil_twin.core.environment import WATER_DENSITY_KG_M3
 from wavefoil_twin.core.foil_kernel import (
-    smoothstep,
+    LOCK_SNAP_M,
+    LOCK_WAIT_S,
+    STALL_ANGLE_RAD,
+    THICKNESS_RATIO,
+    VENTILATION_RAMP_RAD,
+    depth_froude_weight,
+    image_vortex_lift_ratio,
+    proximity_lift_ratio,
+    ventilation_depth_weight,
+    wetted_fraction,
 )
 from wavefoil_twin.core.theodorsen import TheodorsenTable
 from wavefoil_twin.errors import TwinConfigError
 
-# While a heave lock engages, a virtual spring-damper pulls h_e toward 0 (soft enough for the
-# explicit hull/foil exchange to stay stable); the lock itself snaps in once |h_e| is below
-# LOCK_SNAP_M or LOCK_WAIT_S has passed, and then h_e is exactly 0 (the spring-damper's
-# constants, LOCK_STIFFNESS_N_M and LOCK_DAMPING_N_S_M, are the kernel's).
-LOCK_SNAP_M = 3.0e-3
-LOCK_WAIT_S = 3.0
+# A spring whose pitch mode sits above this holds the foil rigid in pitch (FoilStepper).
 RIGID_PITCH_OMEGA_RAD_S = 12.0
-
-THICKNESS_RATIO = 0.12            # NACA 0012: the band of immersion over which a foil emerges
-VENTILATION_RAMP_RAD = math.radians(2.0)
-
-
-def _stall_angle_rad() -> float:
-    """The NACA 0012 table's stall: the last angle before its drag first more than doubles."""
-    for i in range(len(CD) - 1):
-        if CD[i + 1] > 2.0 * CD[i]:
-            return ALPHA_RAD[i]
-    raise AssertionError('the drag table has no stall')       # pragma: no cover
-
-
-STALL_ANGLE_RAD = _stall_angle_rad()
-_NO_SURFACE = (1.0, 1.0, 0.0, 0.0)     # the kernel's surface argument when none acts
-
-
-def image_vortex_lift_ratio(depth_over_chord: float) -> float:
-    """C_L/C_L_inf of a lumped vortex under a phi = 0 surface: (1 + 16 x^2)/(2 + 16 x^2).
-
-    ``depth_over_chord`` x is the quarter chord's depth over the chord (module docstring); the
-    ratio is 1/2 at the surface (and above it) and tends to 1 deep.
-    """
-    x2 = 16.0 * depth_over_chord * depth_over_chord if depth_over_chord > 0.0 else 0.0
-    return (1.0 + x2) / (2.0 + x2)
-
-
-def depth_froude_weight(immersion_m: float, speed_m_s: float,
-                        g_m_s2: float = GRAVITY_M_S2) -> float:
-    """Weight of the high-Froude proximity factor: max(0, 1 - 1/F_h^2), F_h = U/sqrt(g h).
-
-    0 for F_h <= 1 (the thesis' "minimal" effect), 1 at and above the surface (h <= 0).
-    """
-    if immersion_m <= 0.0:
-        return 1.0
-    u2 = speed_m_s * speed_m_s
-    return 1.0 - g_m_s2 * immersion_m / u2 if u2 > g_m_s2 * immersion_m else 0.0
-
-
-def proximity_lift_ratio(immersion_m: float, chord_m: float, speed_m_s: float,
-                         g_m_s2: float = GRAVITY_M_S2) -> float:
-    """Circulatory-lift factor of the free surface's proximity, 1 - w (1 - image ratio)."""
-    w = depth_froude_weight(immersion_m, speed_m_s, g_m_s2)
-    if w == 0.0:
-        return 1.0
-    return 1.0 - w * (1.0 - image_vortex_lift_ratio(immersion_m / chord_m))
-
-
-def wetted_fraction(immersion_m: float, chord_m: float) -> float:
-    """phi in [0, 1]: S(h/t + 1/2) over the section thickness t = 0.12 c around h = 0."""
-    return smoothstep(immersion_m / (THICKNESS_RATIO * chord_m) + 0.5)
-
-
-def ventilation_depth_weight(immersion_m: float, chord_m: float) -> float:
-    """0 from half a chord down, 1 within a quarter chord of the surface (smoothstep)."""
-    return smoothstep((0.5 * chord_m - immersion_m) / (0.25 * chord_m))
+# the surface's functions and constants are the kernel's (one copy for Python and compiled
+# code), named here with the model they belong to; the heave lock's are too
+__all__ = ['LOCK_SNAP_M', 'LOCK_WAIT_S', 'RIGID_PITCH_OMEGA_RAD_S', 'STALL_ANGLE_RAD',
+           'THICKNESS_RATIO', 'VENTILATION_RAMP_RAD', 'FoilLoads', 'FoilParams', 'FoilStepper',
+           'depth_froude_weight', 'image_vortex_lift_ratio', 'proximity_lift_ratio',
+           'surface_lift_factor', 'ventilation_depth_weight', 'wetted_fraction']
 
 
 def surface_lift_factor(proximity: float, ventilation_depth: float, alpha_rad: float) -> float:
@@ -240,6 +194,18 @@ class _Surface(NamedTuple):
     weight: float         # weight no longer balanced by buoyancy, m g (1 - phi) [N]
 
 
+class _Options(NamedTuple):
+    """The rest of one foil's configuration as the kernel reads it: floats, flags as 1.0/0.0
+    (so every foil's arguments have the same numba types)."""
+
+    chord: float          # chord c [m]
+    pitch_inertia: float  # pitch inertia about the pivot, structure only [kg m^2]
+    free_surface: float   # 1.0: the surface acts on the forces (module docstring)
+    lift_on_chord: float  # 1.0: lift normal to the chord (eq. 3.48-3.49); 0.0: to the flow
+    pitch_rigid: float    # 1.0: held rigid in pitch (FoilStepper)
+    substeps: float       # minimum RK4 substeps per macro step (a whole number)
+
+
 class _Hold(NamedTuple):
     """The inputs held over one macro step (step n-1 outputs), SI units.
 
@@ -290,8 +256,8 @@ class FoilLoads(NamedTuple):
 class FoilStepper:
     """Pitch (and, when unlocked, relative heave) of one foil; states theta, theta', h_e, h_e'.
 
-    The equations of motion and the loads are the compiled kernel core/foil_kernel.py; this
-    class holds the state, the discrete logic and the signals.
+    The whole step, the heave lock and the free-surface state included, is the compiled
+    kernel ``core.foil_kernel.whole_step``; this class holds its arguments and the signals.
 
     Parameters
     ----------
@@ -318,26 +284,24 @@ class FoilStepper:
             f'pto.{foil_id}.damping_n_s_m', 'control.heave_lock')
         self.output_signals = tuple(f'{self.name}.{q}' for q in _OUTPUTS)
         self._keys = self.output_signals
-        self._elevation_key = f'wave.orbital.{foil_id}.elevation_m'
-        # what _hold reads, in one C call: every input but the elevation, in input order
-        self._pick_inputs = operator.itemgetter(
-            *(key for key in self.input_signals if key != self._elevation_key))
-        self._half_chord = 0.5 * params.chord_m
-        self._chord = params.chord_m
+        self._pick_inputs = operator.itemgetter(*self.input_signals)    # one C call
+        self._inputs = np.zeros(len(self.input_signals))
+        # the inputs go into their array with one struct call (cheaper than numpy's from a tuple)
+        self._pack_inputs = struct.Struct(f'{len(self.input_signals)}d').pack_into
+        self._input_bytes = memoryview(self._inputs).cast('B')
+        self._outputs = np.zeros(len(self.output_signals))
         self._template = dict.fromkeys(self._keys, 0.0)    # the outputs' dict, copied per step
-        self.substeps = substeps
-        self.y = [0.0, 0.0, 0.0, 0.0]
-        self.locked = True
-        self._lock_wait_s = 0.0
+        # theta, theta', h_e, h_e', locked (1.0/0.0), the lock's wait [s] (foil_kernel)
+        self._state = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
         # C(k) for |C| (eq. 3.43-3.44) as foil_kernel.step reads it; none: the steady |C| = 1
         table = TheodorsenTable()
-        self._theodorsen = np.array([table._lk, table._f, table._g]) if \
+        self._theodorsen = np.array([table._lk, table._f, table._g], dtype=float) if \
             params.lift_deficiency == 'theodorsen' else np.empty((3, 0))
         b = 0.5 * params.chord_m
         a = params.pivot_position
         ma = params.added_mass_kg
         ar = params.aspect_ratio
-        self._consts = _Constants(
+        consts = _Constants(
             b=b, a=a, ma=ma, m=params.mass_kg, xcg=params.cg_from_pivot_m,
             J=params.pitch_inertia_kg_m2 + ma * b * b * (0.125 + a * a),
             lift_k=math.pi * params.rho_kg_m3 * params.chord_m * params.span_m
@@ -347,19 +311,60 @@ class FoilStepper:
             pi_ar=math.pi * ar, xf=params.x_m, df=params.depth_m,
             k_theta=params.spring_constant_nm_per_rad,
             c_theta=params.pitch_damping_nm_s_per_rad, k_z=params.heave_spring_n_per_m)
-        # the hot path unpacks plain tuples: CPython unpacks an exact tuple in one step but
-        # iterates over a tuple subclass such as a NamedTuple
-        self._k = tuple(self._consts)
-        self._kstep = self._k                # the constants of this step (added mass x phi)
-        self._surface: _Surface | None = None  # this step's surface; None: no effect at all
-        self._immersion, self._phi = params.depth_m, 1.0
-        self._lift_on_chord = params.lift_direction == 'chord'
+        self._consts = consts._make(map(float, consts))       # an int parameter: still floats
         # A spring whose pitch mode sits far above the wave band (sqrt(k/J) > 12 rad/s) barely
         # deflects; resolving that mode across the lagged hull/foil boundary would need steps
         # far below 0.01 s, so such a foil is held rigid in pitch (thesis 5.2.3's "pitch ~ 0").
-        self.pitch_rigid = math.sqrt(params.spring_constant_nm_per_rad / self._consts.J) > \
+        rigid = math.sqrt(params.spring_constant_nm_per_rad / self._consts.J) > \
             RIGID_PITCH_OMEGA_RAD_S
-        foil_kernel.load(STALL_ANGLE_RAD, VENTILATION_RAMP_RAD)
+        self._options = _Options(
+            chord=float(params.chord_m), pitch_inertia=float(params.pitch_inertia_kg_m2),
+            free_surface=float(params.free_surface),
+            lift_on_chord=float(params.lift_direction == 'chord'), pitch_rigid=float(rigid),
+            substeps=1.0)
+        self.substeps = substeps
+
+    @property
+    def substeps(self) -> int:
+        """Minimum number of RK4 substeps per macro step."""
+        return int(self._options.substeps)
+
+    @substeps.setter
+    def substeps(self, value: int) -> None:
+        if not (isinstance(value, int) and value >= 1):
+            raise TwinConfigError(f'foil.substeps must be an int >= 1, got {value!r}')
+        self._options = self._options._replace(substeps=float(value))
+        # plain tuples, not NamedTuples: numba types a NamedTuple by its class
+        self._args = (self._state, tuple(self._consts), self._theodorsen,
+                      tuple(self._options))
+
+    @property
+    def pitch_rigid(self) -> bool:
+        """Whether the foil is held rigid in pitch (its spring's mode above 12 rad/s)."""
+        return self._options.pitch_rigid == 1.0
+
+    @property
+    def y(self) -> list[float]:
+        """The state theta [rad], theta' [rad/s], h_e [m], h_e' [m/s]."""
+        return self._state[:4].tolist()
+
+    @y.setter
+    def y(self, value) -> None:
+        self._state[:4] = value
+
+    @property
+    def locked(self) -> bool:
+        """Whether the heave lock holds h_e at exactly 0."""
+        return bool(self._state[4] == 1.0)
+
+    @locked.setter
+    def locked(self, value: bool) -> None:
+        self._state[4] = 1.0 if value else 0.0
+
+    def compiled_step(self) -> tuple[str, tuple]:
+        """``('foil', args)`` for ``foil_kernel.whole_step`` (core/stepper.py): every
+        configuration of the foil is compiled."""
+        return 'foil', self._args
 
     def initial_outputs(self) -> dict[str, float]:
         """Outputs at t = 0: the foil at rest at its pivot, its heave inertia on the hull."""
@@ -369,99 +374,24 @@ class FoilStepper:
         out[f'{self.name}.y_m'] = p.x_m * math.sin(self._yaw0)
         out[f'{self.name}.z_m'] = -p.depth_m
         # calm water at t = 0 (the sea's ramp starts at 0): the quarter chord at the pivot depth
-        self._set_surface(p.depth_m, 0.0)
-        b, a, ma, m, xcg, J = self._kstep[:6]
+        _, consts, _, options = self._args
+        immersion = float(p.depth_m)
+        has_surface, surface, k, phi = foil_kernel.surface_state(consts, options, immersion, 0.0)
+        b, a, ma, m, xcg, J = k[:6]
         j12 = m * xcg - ma * b * a
         out[f'{self.name}.inertia_z_kg'] = m + ma - (0.0 if self.pitch_rigid else j12 * j12 / J)
-        out.update(zip(self._keys[-4:], self._surface_outputs(0.0)))
+        out.update(zip(self._keys[-4:], foil_kernel.surface_outputs(
+            immersion, options[0], phi, surface, has_surface, 0.0, STALL_ANGLE_RAD,
+            VENTILATION_RAMP_RAD)))
         return out
 
-    def _set_surface(self, immersion_m: float, speed_m_s: float) -> None:
-        """This step's free-surface state from the quarter chord's immersion [m] and the speed
-        [m/s] (module docstring): ``_surface`` (None when no effect acts) and ``_kstep``."""
-        self._immersion = immersion_m
-        if immersion_m >= self._half_chord and speed_m_s * speed_m_s <= GRAVITY_M_S2 * immersion_m:
-            self._surface, self._kstep, self._phi = None, self._k, 1.0   # deep and slow
-            return
-        c = self.p.chord_m
-        phi = self._phi = wetted_fraction(immersion_m, c)
-        if not self.p.free_surface:
-            self._surface, self._kstep = None, self._k                  # the thesis' model
-            return
-        self._surface = _Surface(phi, proximity_lift_ratio(immersion_m, c, speed_m_s),
-                                 ventilation_depth_weight(immersion_m, c),
-                                 self.p.mass_kg * GRAVITY_M_S2 * (1.0 - phi))
-        if phi == 1.0:
-            self._kstep = self._k
-            return
-        k = self._consts
-        ma = phi * k.ma
-        self._kstep = tuple(k._replace(
-            ma=ma, J=self.p.pitch_inertia_kg_m2 + ma * k.b * k.b * (0.125 + k.a * k.a)))
-
-    def _surface_outputs(self, alpha_rad: float) -> tuple[float, float, float, float]:
-        """Immersion [m and chords], wetted fraction and lift factor at angle ``alpha_rad``
-        (the last four outputs)."""
-        s = self._surface
-        h = self._immersion
-        if s is None:
-            return h, h / self.p.chord_m, self._phi, 1.0
-        return h, h / self.p.chord_m, s.phi, surface_lift_factor(s.proximity, s.vent_depth,
-                                                                 alpha_rad)
-
-    def _lock_state(self, requested: float, dt_s: float) -> float:
-        """1.0 when locked exactly, else the strength (< 1) of the engaging spring-damper."""
-        if requested < 1.0:
-            self.locked, self._lock_wait_s = False, 0.0
-            return requested
-        if not self.locked:
-            self._lock_wait_s += dt_s
-            if abs(self.y[2]) < LOCK_SNAP_M or self._lock_wait_s >= LOCK_WAIT_S:
-                self.locked = True
-        return 1.0 if self.locked else 0.999
-
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
-        """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` (step n-1 outputs) held.
-
-        The heave lock and the free-surface state are here; the rest of the step is the
-        compiled kernel ``core.foil_kernel.step``: |C(k)| at the encounter frequency, the
-        substep count, the RK4 substeps of eq. 3.47 and 3.59 and the loads of eq. 3.48-3.51.
-        """
-        values = self._pick_inputs(inputs)
-        requested = values[-1]
-        # held locked (propulsion): _lock_state's answer without the call
-        lock = 1.0 if requested >= 1.0 and self.locked else \
-            self._lock_state(min(max(requested, 0.0), 1.0), dt_s)
-        y = self.y
-        y = (y[0], y[1], 0.0, 0.0) if lock >= 1.0 else tuple(y)
-        immersion, speed = self._immersion_at_start(y, values, inputs[self._elevation_key]), \
-            values[0]
-        if immersion >= self._half_chord and speed * speed <= GRAVITY_M_S2 * immersion:
-            # deep and slow: _set_surface's first case without the call
-            self._immersion, self._surface, self._kstep, self._phi = immersion, None, self._k, 1.0
-        else:
-            self._set_surface(immersion, speed)
-        surface = self._surface
-        y, out = foil_kernel.step(
-            self._kstep, self._theodorsen, values, lock,
-            _NO_SURFACE if surface is None else tuple(surface), surface is not None,
-            self._lift_on_chord, self.pitch_rigid, STALL_ANGLE_RAD, VENTILATION_RAMP_RAD,
-            y, self.substeps, dt_s, self._chord, self._immersion, self._phi)
-        self.y = list(y)
+        """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` (step n-1 outputs) held:
+        ``foil_kernel.whole_step`` (the heave lock, the free surface, |C(k)| at the encounter
+        frequency, the substep count, the RK4 substeps of eq. 3.47 and 3.59 and the loads of
+        eq. 3.48-3.51)."""
+        self._pack_inputs(self._input_bytes, 0, *self._pick_inputs(inputs))
+        foil_kernel.whole_step(t_s, dt_s, self._inputs, self._outputs, self._args)
         signals = self._template.copy()       # a copy of a dict of the same keys: no resizing
-        signals.update(zip(self._keys, out))
+        signals.update(zip(self._keys, self._outputs.tolist()))
         return signals
-
-    def _immersion_at_start(self, y, values, elevation_m: float) -> float:
-        """Depth of the quarter chord below the local surface at the step start [m].
-
-        ``values``: the picked inputs (hull heave and pitch among them); ``elevation_m``: the
-        wave stepper's elevation above the pivot's x (the quarter chord lies within a chord of
-        it, a small part of a wavelength). The quarter chord's height is the pivot's (eq. 3.27,
-        plus h_e) and the chord's tilt, + up: q_arm sin(beta).
-        """
-        k = self._k
-        q0 = values[5]                  # hull.pitch_rad
-        z_qc = (values[2] - k[11] * math.sin(q0) - k[12] * math.cos(q0) + y[2]
-                + k[7] * math.sin(y[0] + q0))
-        return elevation_m - z_qc

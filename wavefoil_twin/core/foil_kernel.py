@@ -1,17 +1,22 @@
-"""Compiled per-step arithmetic of the foil stepper (core/foil.py), one macro step per call.
+"""Compiled step of the foil stepper (core/foil.py), one macro step per call.
 
-``FoilStepper.step`` keeps the discrete parts (the heave lock, the free-surface state) and
-calls ``step``: |C(k)| from the Theodorsen table, the substep count, ``advance`` for the RK4
-substeps and the loads at the step's end, and the step's output values. Numba compiles without
-fastmath (no reassociation, no fused multiply-add) and calls the same libm sin, cos and atan2,
-so each expression gives the doubles CPython gives for it, except math.hypot in the flow speed:
-CPython has its own extra-precision algorithm, numba calls the C library's, and the two differ
-in the last bit for about 1 in 400 arguments (README). |C(k)| takes
-``correctly_rounded_hypot``, CPython's doubles.
+``whole_step`` is ``FoilStepper.step``: the heave lock (``lock_state``), the quarter chord's
+immersion at the step start, the free surface as the foil sees it over the step
+(``surface_state``: wetted fraction, proximity factor, ventilation depth weight and the
+constants with the added mass scaled) and ``step``: |C(k)| from the Theodorsen table, the
+substep count, ``advance`` for the RK4 substeps and the loads at the step's end, and the
+step's output values. The surface functions (``wetted_fraction``, ``proximity_lift_ratio``,
+``ventilation_depth_weight``, ``surface_lift_factor``) are the model's only copy; Python calls
+them too. Numba compiles without fastmath (no reassociation, no fused multiply-add) and calls
+the same libm sin, cos and atan2, so each expression gives the doubles CPython gives for it,
+except math.hypot in the flow speed: CPython has its own extra-precision algorithm, numba
+calls the C library's, and the two differ in the last bit for about 1 in 400 arguments
+(README). |C(k)| takes ``correctly_rounded_hypot``, CPython's doubles.
 
 Arguments are plain tuples of floats packed once at build time (the constants ``k``, in
-``foil._Constants`` order) and once per step (the picked inputs, from which ``step`` builds the
-held inputs ``hold`` in ``foil._Hold`` order; the surface, in ``foil._Surface`` order).
+``foil._Constants`` order; the options, in ``foil._Options`` order), arrays (the state, the
+inputs and outputs in the stepper's signal order) and tuples built per step (the held inputs
+``hold`` in ``foil._Hold`` order; the surface, in ``foil._Surface`` order).
 Compiled on the first run and cached on disk (core/jit_kernel.py).
 """
 from __future__ import annotations
@@ -21,19 +26,38 @@ import math
 import numpy as np
 
 from wavefoil_twin.core import foil_data
+from wavefoil_twin.core.environment import GRAVITY_M_S2
 from wavefoil_twin.core.jit_kernel import kernel
 from wavefoil_twin.core.theodorsen import K_TABLE_MAX, K_TABLE_MIN
 
-# the heave lock's engaging spring-damper (core/foil.py: soft enough for the explicit
-# hull/foil exchange to stay stable)
+# While a heave lock engages, a virtual spring-damper pulls h_e toward 0 (soft enough for the
+# explicit hull/foil exchange to stay stable); the lock itself snaps in once |h_e| is below
+# LOCK_SNAP_M or LOCK_WAIT_S has passed, and then h_e is exactly 0.
 LOCK_STIFFNESS_N_M = 2.0e3
 LOCK_DAMPING_N_S_M = 4.0e2
+LOCK_SNAP_M = 3.0e-3
+LOCK_WAIT_S = 3.0
 MAX_OMEGA_H = 1.0               # RK4 substeps: omega h of the stiffest term at most this
 VENTILATED_LIFT_RATIO = 0.25      # Tulin (1953): C_L = (pi/2) alpha against 2 pi alpha wetted
+THICKNESS_RATIO = 0.12            # NACA 0012: the band of immersion over which a foil emerges
+VENTILATION_RAMP_RAD = math.radians(2.0)
+NO_SURFACE = (1.0, 1.0, 0.0, 0.0)     # the surface argument when none acts (foil._Surface)
 _CD_TABLE = np.array(foil_data._FINE)
 _CD_STEP_RAD = foil_data._STEP_RAD
 _CD_LAST = len(_CD_TABLE) - 2               # the last index with a right neighbour
 _TWO_PI = 2.0 * math.pi
+
+
+def _stall_angle_rad() -> float:
+    """The NACA 0012 table's stall: the last angle before its drag first more than doubles."""
+    cd, alpha = foil_data.CD, foil_data.ALPHA_RAD
+    for i in range(len(cd) - 1):
+        if cd[i + 1] > 2.0 * cd[i]:
+            return alpha[i]
+    raise AssertionError('the drag table has no stall')       # pragma: no cover
+
+
+STALL_ANGLE_RAD = _stall_angle_rad()
 
 
 @kernel
@@ -59,7 +83,7 @@ def drag_coefficient(alpha_rad):
 
 @kernel
 def smoothstep(x):
-    """0 below 0, 1 above 1, x^2 (3 - 2x) between (core/foil.smoothstep)."""
+    """0 below 0, 1 above 1, x^2 (3 - 2x) between (the C1 smoothstep)."""
     if x <= 0.0:
         return 0.0
     if x >= 1.0:
@@ -68,11 +92,133 @@ def smoothstep(x):
 
 
 @kernel
+def image_vortex_lift_ratio(depth_over_chord):
+    """C_L/C_L_inf of a lumped vortex under a phi = 0 surface: (1 + 16 x^2)/(2 + 16 x^2).
+
+    ``depth_over_chord`` x is the quarter chord's depth over the chord (core/foil.py module
+    docstring); the ratio is 1/2 at the surface (and above it) and tends to 1 deep.
+    """
+    x2 = 16.0 * depth_over_chord * depth_over_chord if depth_over_chord > 0.0 else 0.0
+    return (1.0 + x2) / (2.0 + x2)
+
+
+@kernel
+def depth_froude_weight(immersion_m, speed_m_s, g_m_s2=GRAVITY_M_S2):
+    """Weight of the high-Froude proximity factor: max(0, 1 - 1/F_h^2), F_h = U/sqrt(g h),
+    from the immersion h [m], the speed U [m/s] and gravity g [m/s^2].
+
+    0 for F_h <= 1 (the thesis' "minimal" effect), 1 at and above the surface (h <= 0).
+    """
+    if immersion_m <= 0.0:
+        return 1.0
+    u2 = speed_m_s * speed_m_s
+    return 1.0 - g_m_s2 * immersion_m / u2 if u2 > g_m_s2 * immersion_m else 0.0
+
+
+@kernel
+def proximity_lift_ratio(immersion_m, chord_m, speed_m_s, g_m_s2=GRAVITY_M_S2):
+    """Circulatory-lift factor of the free surface's proximity, 1 - w (1 - image ratio), at
+    immersion h [m], chord c [m], speed U [m/s] and gravity g [m/s^2]."""
+    w = depth_froude_weight(immersion_m, speed_m_s, g_m_s2)
+    if w == 0.0:
+        return 1.0
+    return 1.0 - w * (1.0 - image_vortex_lift_ratio(immersion_m / chord_m))
+
+
+@kernel
+def wetted_fraction(immersion_m, chord_m):
+    """phi in [0, 1]: S(h/t + 1/2) over the section thickness t = 0.12 c around h = 0, at
+    immersion h [m] and chord c [m]."""
+    return smoothstep(immersion_m / (THICKNESS_RATIO * chord_m) + 0.5)
+
+
+@kernel
+def ventilation_depth_weight(immersion_m, chord_m):
+    """0 from half a chord down, 1 within a quarter chord of the surface (smoothstep), at
+    immersion h [m] and chord c [m]."""
+    return smoothstep((0.5 * chord_m - immersion_m) / (0.25 * chord_m))
+
+
+@kernel
 def surface_lift_factor(proximity, vent_depth, alpha_rad, stall_rad, ramp_rad):
-    """Proximity factor blended toward Tulin's ventilated 1/4 (core/foil.surface_lift_factor)."""
+    """Circulatory-lift factor near the surface: the proximity factor blended toward Tulin's
+    ventilated 1/4 by the ventilation weight, the depth weight ``vent_depth`` times the
+    angle-of-attack weight S((|alpha| - alpha_stall)/ramp) (angles in rad)."""
     v = vent_depth * smoothstep((abs(alpha_rad) - stall_rad) / ramp_rad) if vent_depth > 0.0 \
         else 0.0
     return proximity + v * (VENTILATED_LIFT_RATIO - proximity) if v > 0.0 else proximity
+
+
+@kernel
+def surface_outputs(immersion, chord, phi, surface, has_surface, alpha, stall_rad, ramp_rad):
+    """The last four outputs: immersion [m], immersion [chords], wetted fraction and the lift
+    factor at the angle of attack ``alpha`` [rad] (1 where no surface acts)."""
+    factor = 1.0
+    if has_surface:
+        factor = surface_lift_factor(surface[1], surface[2], alpha, stall_rad, ramp_rad)
+    return immersion, immersion / chord, phi, factor
+
+
+@kernel
+def surface_state(k, opts, immersion, speed):
+    """The free surface as the foil sees it over one step, from the quarter chord's immersion
+    [m] and the surge speed [m/s] (core/foil.py module docstring).
+
+    ``k``: the constants (foil._Constants), ``opts``: the options (foil._Options).
+
+    Returns
+    -------
+    tuple
+        (whether a surface effect acts, the surface in foil._Surface order (NO_SURFACE when
+        none acts), the constants of this step (the added mass times phi), phi).
+    """
+    if immersion >= k[0] and speed * speed <= GRAVITY_M_S2 * immersion:
+        return False, NO_SURFACE, k, 1.0                            # deep and slow
+    c = opts[0]
+    phi = wetted_fraction(immersion, c)
+    if opts[2] == 0.0:
+        return False, NO_SURFACE, k, phi                            # the thesis' model
+    surface = (phi, proximity_lift_ratio(immersion, c, speed),
+               ventilation_depth_weight(immersion, c), k[3] * GRAVITY_M_S2 * (1.0 - phi))
+    if phi == 1.0:
+        return True, surface, k, phi
+    b, a = k[0], k[1]
+    ma = phi * k[2]
+    return True, surface, (b, a, ma, k[3], k[4], opts[1] + ma * b * b * (0.125 + a * a), k[6],
+                           k[7], k[8], k[9], k[10], k[11], k[12], k[13], k[14], k[15]), phi
+
+
+@kernel
+def lock_state(state, requested, dt):
+    """The lock's strength from the requested one (``control.heave_lock``) over a step of
+    ``dt`` [s]: 1.0 when locked exactly, else the strength (< 1) of the engaging
+    spring-damper. Updates the locked flag ``state[4]`` and the wait ``state[5]`` [s]."""
+    r = requested if not 0.0 > requested else 0.0       # Python's max(requested, 0.0) ...
+    r = r if not 1.0 < r else 1.0                       # ... and min(r, 1.0), NaN kept
+    if r < 1.0:
+        state[4] = 0.0
+        state[5] = 0.0
+        return r
+    if state[4] == 0.0:
+        state[5] += dt
+        if abs(state[2]) < LOCK_SNAP_M or state[5] >= LOCK_WAIT_S:
+            state[4] = 1.0
+    return 1.0 if state[4] != 0.0 else 0.999
+
+
+@kernel
+def immersion_at_start(k, inputs, y):
+    """Depth of the quarter chord below the local surface at the step start [m].
+
+    ``inputs``: the stepper's inputs (hull heave and pitch, the wave stepper's elevation above
+    the pivot's x: the quarter chord lies within a chord of it, a small part of a wavelength).
+    The quarter chord's height is the pivot's (eq. 3.27, plus h_e) and the chord's tilt,
+    + up: q_arm sin(beta).
+    """
+    q0 = inputs[5]                  # hull.pitch_rad
+    z_qc = (inputs[2] - k[11] * math.sin(q0) - k[12] * math.cos(q0) + y[2]
+            + k[7] * math.sin(y[0] + q0))
+    return inputs[17] - z_qc
 
 
 @kernel
@@ -383,8 +529,8 @@ def substep_count(k, cz, lock, rigid, substeps, dt):
 @kernel
 def step(k, theodorsen, v, lock, surface, has_surface, lift_on_chord, rigid, stall_rad,
          ramp_rad, y, substeps, dt, chord, immersion, phi):
-    """One macro step of FoilStepper.step from its picked inputs ``v`` (every input but the
-    elevation, in input order), the lock's strength ``lock`` and the surface state.
+    """One macro step from the inputs ``v`` (FoilStepper.input_signals order), the lock's
+    strength ``lock`` and the surface state.
 
     ``theodorsen``: the C(k) table for |C| at the encounter frequency (eq. 3.43-3.44), or an
     empty (3, 0) one for the steady |C| = 1. ``chord`` [m]; ``immersion`` [m] and ``phi``:
@@ -395,7 +541,7 @@ def step(k, theodorsen, v, lock, surface, has_surface, lift_on_chord, rigid, sta
     """
     (U, Ud, h0, hd0, hdd, q0, qd0, qdd, xb, we, yb, yaw, vb, uw0, ww0, uwd, wwd, cz) = (
         v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10], v[11], v[12],
-        v[13], v[14], v[15], v[16], v[17])
+        v[13], v[14], v[15], v[16], v[18])
     cabs = 1.0
     if theodorsen.shape[1] > 0:
         # |C(k)| at the flapping (encounter) frequency; k -> infinity at zero speed
@@ -413,16 +559,35 @@ def step(k, theodorsen, v, lock, surface, has_surface, lift_on_chord, rigid, sta
     if lock < 1.0:
         k_strut = k[15] + lock * LOCK_STIFFNESS_N_M
         c_strut = cz + lock * LOCK_DAMPING_N_S_M
-    factor = 1.0
-    if has_surface:
-        factor = surface_lift_factor(surface[1], surface[2], alpha, stall_rad, ramp_rad)
+    h, h_chords, phi, factor = surface_outputs(immersion, chord, phi, surface, has_surface,
+                                               alpha, stall_rad, ramp_rad)
     return y, (force_x, force_z, moment_y, inertia, x_m, y_m, z_m + y[2], heave_rate, y[0],
                thd, thdd, -spring, y[2], hed, hedd, lift, drag, alpha, pto, k_strut, c_strut,
-               immersion, immersion / chord, phi, factor)
+               h, h_chords, phi, factor)
 
 
-def load(stall_rad: float, ramp_rad: float) -> None:
-    """Load (compile on the first run) the functions FoilStepper calls from Python outside the
-    step's kernel, at build time rather than in the first step near the surface."""
-    smoothstep(0.5)
-    surface_lift_factor(1.0, 0.0, 0.0, stall_rad, ramp_rad)
+@kernel
+def whole_step(t_s, dt_s, inputs, outputs, args):
+    """FoilStepper.step: advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` (float64,
+    FoilStepper.input_signals order) held, writing ``outputs`` (float64,
+    FoilStepper.output_signals order).
+
+    ``args`` = (state, k, theodorsen, opts): the state (float64 [6]: theta [rad], theta'
+    [rad/s], h_e [m], h_e' [m/s], locked (1.0/0.0), the lock's wait [s]), updated in place;
+    the constants (foil._Constants), the C(k) table (``step``) and the options
+    (foil._Options).
+    """
+    state, k, theodorsen, opts = args
+    lock = lock_state(state, inputs[19], dt_s)
+    if lock >= 1.0:
+        y = (state[0], state[1], 0.0, 0.0)
+    else:
+        y = (state[0], state[1], state[2], state[3])
+    immersion = immersion_at_start(k, inputs, y)
+    has_surface, surface, kstep, phi = surface_state(k, opts, immersion, inputs[0])
+    y, out = step(kstep, theodorsen, inputs, lock, surface, has_surface, opts[3] != 0.0,
+                  opts[4] != 0.0, STALL_ANGLE_RAD, VENTILATION_RAMP_RAD, y, int(opts[5]), dt_s,
+                  opts[0], immersion, phi)
+    state[0], state[1], state[2], state[3] = y
+    for i in range(len(out)):
+        outputs[i] = out[i]
