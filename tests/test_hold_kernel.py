@@ -1,19 +1,19 @@
-"""The compiled per-step hold of the hull (core/hold_kernel.py), the foil's |C(k)| and the regular
-sea's wave step (core/wave_kernel.py) give the interpreted formulas' doubles exactly: Joosen's
-added resistance with the foils' lift damping (eq. 3.55) from core/resistance.py and the
-Theodorsen table, the calm-water resistance (eq. 3.54-3.57), the strip-theory coefficients
-(eq. 3.4-3.13) from the tabulated sums, and the wave stepper's outputs from SeaState.
+"""The compiled per-step hold of the hull (core/hold_kernel.py) and the foil's |C(k)| give the
+interpreted formulas' doubles exactly: Joosen's added resistance with the foils' lift damping
+(eq. 3.55) from core/resistance.py and the Theodorsen table, the calm-water resistance (eq.
+3.54-3.57) and the strip-theory coefficients (eq. 3.4-3.13) from the tabulated sums (the wave
+stepper's kernel: tests/test_wave_kernel.py).
 """
 import math
 
 import numpy as np
 import pytest
 
-from wavefoil_twin.core import foil_kernel, hold_kernel, wave_kernel
+from wavefoil_twin.core import foil_kernel, hold_kernel
 from wavefoil_twin.core.resistance import calm_water_resistance_n, joosen_added_resistance_n
 from wavefoil_twin.core.strip_theory import Excitation
 from wavefoil_twin.core.theodorsen import TheodorsenTable
-from wavefoil_twin.core.waves import SeaState, WaveStepper
+from wavefoil_twin.core.waves import SeaState
 from wavefoil_twin.sim.config import load_config
 from wavefoil_twin.sim.model import build_vessel
 
@@ -98,25 +98,6 @@ def test_a_frequency_outside_the_table_is_clamped_and_counted(hull):
     before = strip.clamped_count
     assert strip.radiation(1e-3, 0.2) == strip.radiation(float(strip.omega_grid[0]), 0.2)
     assert strip.clamped_count == before + 1
-
-
-@pytest.mark.parametrize('heading, axis, yaw, spans', [
-    ('head', 0.0, 0.0, (0.0, 0.0)), ('following', 0.0, 0.0, (0.4, 0.4)),
-    ('head', 0.7, 0.2, (0.6, 0.3)), ('head', 0.0, -1.1, (0.0, 0.5))])
-def test_regular_wave_step_is_the_interpreted_one(heading, axis, yaw, spans):
-    sea = SeaState.regular(amplitude_m=0.06, frequency_hz=0.8, heading=heading, axis_rad=axis)
-    stepper = WaveStepper(sea, ('fwd', 'aft'), spans_m={'fwd': spans[0], 'aft': spans[1]})
-    rng = np.random.default_rng(11)
-    for t in [0.0, 0.37, 2.9, 11.0, 60.0]:
-        x, y, vx, vy = (float(v) for v in rng.uniform(-2.0, 2.0, 4))
-        xyz = [float(v) for v in rng.uniform(-1.0, 1.0, 6)]
-        xyz[2], xyz[5] = -abs(xyz[2]), 0.02                     # one foil above the waterline
-        out = np.empty(len(stepper.output_signals))
-        wave_kernel.regular_step(sea.kernel_regular, t, x, y, yaw, vx, vy, np.array(xyz),
-                                 stepper._span_array, out)
-        interpreted = stepper._outputs(t, (x, y, yaw, vx, vy),
-                                       {'fwd': tuple(xyz[:3]), 'aft': tuple(xyz[3:])})
-        assert dict(zip(stepper.output_signals, out.tolist())) == interpreted
 
 
 def test_grid_position_is_np_interps(hull):

@@ -3,10 +3,11 @@ the sums over the components of eq. 3.1 and 3.28-3.30 in one call, without numpy
 arrays.
 
 ``SeaState.kinematics`` and ``SeaState.elevation`` call these for every sea of more than one
-component (a regular sea keeps its plain-float branch and core/wave_kernel.py). The sums run
-component by component in order, so the doubles differ from numpy's np.dot (BLAS's blocked
-order) in the last bits; the wave stepper, the hull and the nodes all call these functions,
-so engine and graph see the same doubles.
+component, and so does the wave stepper's ``wave_kernel.irregular_step`` (a regular sea takes
+core/wave_kernel.py's one-component functions). The sums run component by component in order,
+so the doubles differ from numpy's np.dot (BLAS's blocked order) in the last bits; the wave
+stepper, the hull and the nodes all call these functions, so engine and graph see the same
+doubles.
 
 ``comps`` = ``SeaState.kernel_components`` (rows k, cos a, sin a, k cos a, k sin a, s omega,
 phi); ``spectrum`` = ``SeaState.kernel_spectrum`` (rows amplitude, omega, a); ``sea`` =

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wavefoil_twin.core import sea_kernel, wave_kernel
+from wavefoil_twin.core import hull_kernel, sea_kernel, wave_kernel
 from wavefoil_twin.core.environment import GRAVITY_M_S2
 from wavefoil_twin.core.frames import exact_cos_sin
 from wavefoil_twin.core.spreading import component_offsets
@@ -145,7 +145,8 @@ class SeaState:
         self.__dict__['kernel_spectrum'] = np.array([self.amplitudes_m, self.omegas_rad_s, axes])
         self.__dict__['kernel_irregular'] = (float(self.sign), float(self.long_crested),
                                              float(ca[0]), float(sa[0]), float(axes[0]))
-        # a regular wave as the wave stepper's kernel takes it (core/wave_kernel.py)
+        # a regular wave as core/wave_kernel.py takes it: component 0, and the ramp and the
+        # mean axis of any sea
         self.__dict__['kernel_regular'] = tuple(float(v) for v in (
             self.ramp_s, self.wavenumbers_rad_m[0], self.omegas_rad_s[0], self.phases_rad[0],
             self.amplitudes_m[0], ca[0], sa[0], axes[0], self.sign, *self.mean_axis_cs))
@@ -242,13 +243,11 @@ class SeaState:
 
     def along(self, yaw_rad: float) -> bool:
         """Whether every component runs along (or against) the axis of yaw ``yaw_rad``."""
-        return self.long_crested and math.sin(self._axis[2] - yaw_rad) == 0.0
+        return wave_kernel.runs_along(self.kernel_irregular, float(yaw_rad))
 
     def ramp(self, t_s: float) -> float:
         """Amplitude factor in [0, 1]: a half-cosine rise over ``ramp_s`` seconds."""
-        if t_s >= self.ramp_s:
-            return 1.0
-        return 0.5 * (1.0 - math.cos(math.pi * max(t_s, 0.0) / self.ramp_s))
+        return hull_kernel.ramp(float(t_s), self.kernel_regular[0])
 
     def phases(self, x_m: float, t_s: float, y_m: float = 0.0) -> np.ndarray:
         """Phase psi_j = k_j (x cos a_j + y sin a_j) - s omega_j t + phi_j at (x, y, t), rad."""
@@ -262,7 +261,8 @@ class SeaState:
     def component_phase(self, j: int, x_m: float, t_s: float, y_m: float = 0.0) -> float:
         """``phases(x, t, y)[j]`` as a float, without building the array (hot path)."""
         k, ca, sa, om, ph, _ = self._lists
-        return k[j] * (x_m * ca[j] + y_m * sa[j]) - self.sign * om[j] * t_s + ph[j]
+        return wave_kernel.axis_phase(k[j], ca[j], sa[j], self.sign * om[j], ph[j], float(x_m),
+                                      float(y_m), float(t_s))
 
     def component_phase_rate(self, j: int, speed_m_s: float, speed_y_m_s: float = 0.0) -> float:
         """``phase_rates(vx, vy)[j]`` as a float (hot path)."""
@@ -275,7 +275,8 @@ class SeaState:
         direction, not on the direction one component happened to draw."""
         ca, sa = self.mean_axis_cs
         k, _, _, om, _, _ = self._lists
-        return k[j] * (speed_m_s * ca + speed_y_m_s * sa) - self.sign * om[j]
+        return wave_kernel.encounter_rate(k[j], self.sign * om[j], ca, sa, float(speed_m_s),
+                                          float(speed_y_m_s))
 
     def phase_rates(self, speed_m_s: float, speed_y_m_s: float = 0.0) -> np.ndarray:
         """d psi_j / dt of a point moving at (vx, vy) [m/s] (ENU): k_j (V . e_j) - s omega_j,
@@ -347,28 +348,15 @@ class SeaState:
             ramp included.
         """
         r = self.ramp(t_s)
+        point = tuple(float(v) for v in (x_m, z_m, t_s, speed_m_s, y_m, speed_y_m_s, yaw_rad,
+                                         span_m))
         if self.is_regular:
-            # the one-component case runs every step: plain floats beat numpy here
-            ks, _, _, oms, phs, amps = self._lists
-            a, om, k = amps[0], oms[0], ks[0]
-            ca, sa, axis = self._axis
-            psi = k * (x_m * ca + y_m * sa) - self.sign * om * t_s + phs[0]
-            if span_m > 0.0 and axis != yaw_rad:
-                r *= span_average(k * math.sin(axis - yaw_rad) * span_m)
-            d = r * a * om * math.exp(k * min(z_m, 0.0))
-            sp, cp = math.sin(psi), math.cos(psi)
-            sr = self.sign * d * (k * (speed_m_s * ca + speed_y_m_s * sa) - self.sign * om)
-            cb = 1.0 if axis == yaw_rad else math.cos(axis - yaw_rad)
-            return self.sign * d * sp * cb, -self.sign * d * cp, sr * cp * cb, sr * sp, r * a * sp
+            return wave_kernel.regular_kinematics(self.kernel_regular, r, *point)
         return sea_kernel.kinematics(self.kernel_irregular, self.kernel_components,
-                                     self.kernel_spectrum, r, x_m, z_m, t_s, speed_m_s, y_m,
-                                     speed_y_m_s, yaw_rad, span_m, self.along(yaw_rad))
+                                     self.kernel_spectrum, r, *point, self.along(yaw_rad))
 
 
-def span_average(ky_span: float) -> float:
-    """sinc(k_y s / 2): the mean of e^{i k_y y} over a span s centred on y = 0."""
-    half = 0.5 * ky_span
-    return 1.0 if half == 0.0 else math.sin(half) / half
+span_average = wave_kernel.span_average     # sinc(k_y s / 2), the span average (kinematics)
 
 
 def jonswap_spectrum(omega_rad_s, hs_m: float, tp_s: float, gamma: float = 3.3):
@@ -399,7 +387,8 @@ class WaveStepper:
 
     Uses the hull's and the foils' positions from the previous step (zero-order hold, in the
     water's ENU frame) and the encounter phase at the hull's LCG (eq. 3.63-3.64); the foils'
-    flow is resolved on the hull's heading.
+    flow is resolved on the hull's heading. A step outside a crossfade is the compiled
+    ``wave_kernel.whole_step``; a crossfade blends two seas' ``wave_kernel.sea_outputs``.
     """
 
     name = 'wave'
@@ -407,36 +396,41 @@ class WaveStepper:
     def __init__(self, sea: SeaState, foil_ids: tuple[str, ...] = ('fwd', 'aft'), *,
                  initial_yaw_rad: float = 0.0, spans_m: Mapping[str, float] | None = None):
         """``spans_m``: each foil's span [m], over which its flow is averaged (0: a point)."""
-        self.sea = sea
         self.foil_ids = foil_ids
-        self._spans = {f: float((spans_m or {}).get(f, 0.0)) for f in foil_ids}
-        self._yaw0 = initial_yaw_rad
-        self._yaw_cs = (initial_yaw_rad, math.cos(initial_yaw_rad), math.sin(initial_yaw_rad))
-        self._pick_hull = operator.itemgetter('hull.x_m', 'hull.y_m', 'hull.yaw_rad',
-                                              'hull.surge_speed_m_s', 'hull.sway_speed_m_s')
+        self._yaw0 = float(initial_yaw_rad)
         self.input_signals = ('hull.x_m', 'hull.y_m', 'hull.yaw_rad', 'hull.surge_speed_m_s',
                               'hull.sway_speed_m_s') + tuple(
             f'foil.{f}.{q}' for f in foil_ids for q in ('x_m', 'y_m', 'z_m'))
-        self._orbital_keys = {f: tuple(f'wave.orbital.{f}.{q}' for q in
-                                       ('u_m_s', 'w_m_s', 'u_accel_m_s2', 'w_accel_m_s2',
-                                        'elevation_m'))
-                              for f in foil_ids}
-        self._pick_foil_xyz = tuple(
-            (f, operator.itemgetter(f'foil.{f}.x_m', f'foil.{f}.y_m', f'foil.{f}.z_m'))
-            for f in foil_ids)
-        # the regular sea's compiled step (core/wave_kernel.py): every foil's x, y, z in one
-        # C call, the spans, the outputs' buffer
-        xyz = tuple(f'foil.{f}.{q}' for f in foil_ids for q in ('x_m', 'y_m', 'z_m'))
-        self._pick_xyz = operator.itemgetter(*xyz) if len(xyz) > 1 else None
-        self._span_array = np.array([self._spans[f] for f in foil_ids], dtype=float)
         self.output_signals = ('wave.elevation_m', 'wave.encounter_phase_rad',
                                'wave.encounter_frequency_rad_s', 'wave.ramp') + tuple(
-            k for f in foil_ids for k in self._orbital_keys[f])
-        # the dominant component names the encounter phase and frequency of an irregular sea
-        self._peak = int(np.argmax(sea.amplitudes_m))
-        self._fade: tuple[SeaState, float, float] | None = None     # (old sea, t0, duration)
+            f'wave.orbital.{f}.{q}' for f in foil_ids for q in
+            ('u_m_s', 'w_m_s', 'u_accel_m_s2', 'w_accel_m_s2', 'elevation_m'))
+        self._pick = operator.itemgetter(*self.input_signals)
+        self._inputs = np.zeros(len(self.input_signals))
         self._out = np.empty(len(self.output_signals))
+        self._old_out = np.empty(len(self.output_signals))
         self._template = dict.fromkeys(self.output_signals, 0.0)
+        # wave_kernel's args: the heading's cos and sin (state), kept while the yaw holds
+        self._heading = np.array([self._yaw0, math.cos(self._yaw0), math.sin(self._yaw0)])
+        self._spans = np.array([float((spans_m or {}).get(f, 0.0)) for f in foil_ids])
+        self._sea = sea
+        self._args = self._sea_args(sea)
+        self._fade: tuple[tuple, float, float] | None = None     # (old sea's args, t0, duration)
+
+    @property
+    def sea(self) -> SeaState:
+        """The sea (the new one during a crossfade); changed by ``set_sea_state``."""
+        return self._sea
+
+    def _sea_args(self, sea: SeaState) -> tuple:
+        """``wave_kernel.whole_step``'s args for ``sea`` (core/wave_kernel.py); the dominant
+        component names the encounter phase and frequency of an irregular sea."""
+        return (self._heading, self._spans, sea.kernel_regular, sea.kernel_irregular,
+                sea.kernel_components, sea.kernel_spectrum, float(np.argmax(sea.amplitudes_m)))
+
+    def compiled_step(self) -> tuple[str, tuple] | None:
+        """``('wave', args)`` for ``wave_kernel.whole_step``, or None during a crossfade."""
+        return None if self._fade is not None else ('wave', self._args)
 
     def set_sea_state(self, sea: SeaState, t_s: float, transition_s: float = 0.0) -> None:
         """Change the sea without restarting, crossfading from the old one.
@@ -455,61 +449,39 @@ class WaveStepper:
         """
         if not transition_s >= 0.0:
             raise TwinConfigError(f'sea transition_s must be >= 0, got {transition_s!r}')
-        self._fade = (self.sea, float(t_s), float(transition_s)) if transition_s > 0 else None
-        self.sea = sea
-        self._peak = int(np.argmax(sea.amplitudes_m))
+        self._fade = (self._args, float(t_s), float(transition_s)) if transition_s > 0 else None
+        self._sea = sea
+        self._args = self._sea_args(sea)
 
-    def _outputs(self, t_s: float, hull: tuple[float, ...], foil_xyz) -> dict[str, float]:
-        """``hull``: (x, y, yaw, vx, vy) of the LCG, ENU through the water."""
-        sea = self.sea
-        x_b, y_b, yaw, vx, vy = hull
-        out = {
-            'wave.elevation_m': sea.elevation(x_b, t_s, y_b),
-            'wave.encounter_phase_rad': sea.component_phase(self._peak, x_b, t_s, y_b),
-            'wave.encounter_frequency_rad_s': abs(sea.encounter_rate(self._peak, vx, vy)),
-            'wave.ramp': sea.ramp(t_s),
-        }
-        for f in self.foil_ids:
-            x, y, z = foil_xyz[f]
-            out.update(zip(self._orbital_keys[f],
-                           sea.kinematics(x, z, t_s, vx, y, vy, yaw, self._spans[f])))
+    def _named(self, values: np.ndarray) -> dict[str, float]:
+        out = self._template.copy()         # a dict of the same keys: no resizing
+        out.update(zip(self.output_signals, values.tolist()))
+        return out
+
+    def _faded(self, t_s: float, lcg: tuple[float, ...], inputs: np.ndarray) -> dict[str, float]:
+        """The outputs at ``t_s`` [s], in a crossfade the blend of the old and the new sea's;
+        ``lcg``: (x, y, yaw, vx, vy) of the hull, ENU through the water, ``inputs`` the foils'
+        positions (wave_kernel's layout)."""
+        wave_kernel.sea_outputs(t_s, *lcg, inputs, self._args, self._out)
         if self._fade is not None:
-            old, t0, duration = self._fade
+            old_args, t0, duration = self._fade
             w = crossfade_weight(t_s, t0, duration)
             if w >= 1.0:
                 self._fade = None
-                return out
-            out['wave.elevation_m'] = w * out['wave.elevation_m'] \
-                + (1.0 - w) * old.elevation(x_b, t_s, y_b)
-            out['wave.ramp'] = w * out['wave.ramp'] + (1.0 - w) * old.ramp(t_s)
-            for f in self.foil_ids:
-                keys = self._orbital_keys[f]
-                x, y, z = foil_xyz[f]
-                for key, v_old in zip(keys, old.kinematics(x, z, t_s, vx, y, vy, yaw,
-                                                           self._spans[f])):
-                    out[key] = w * out[key] + (1.0 - w) * v_old
-        return out
+            else:
+                wave_kernel.sea_outputs(t_s, *lcg, inputs, old_args, self._old_out)
+                wave_kernel.crossfade(w, self._old_out, self._out)
+        return self._named(self._out)
 
     def initial_outputs(self) -> dict[str, float]:
-        return self._outputs(0.0, (0.0, 0.0, self._yaw0, 0.0, 0.0),
-                             {f: (0.0, 0.0, 0.0) for f in self.foil_ids})
+        return self._faded(0.0, (0.0, 0.0, self._yaw0, 0.0, 0.0), np.zeros_like(self._inputs))
 
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
-        """Elevation and orbital flow at ``t_s + dt_s`` [s] from the step n-1 positions; in a
-        regular sea outside a crossfade, the compiled ``wave_kernel.regular_step``."""
-        x, y, yaw, u, v = self._pick_hull(inputs)
-        if yaw != self._yaw_cs[0]:          # the heading's cos and sin, kept while it holds
-            self._yaw_cs = (yaw, math.cos(yaw), math.sin(yaw))
-        _, c, s = self._yaw_cs
-        vx, vy = u * c - v * s, u * s + v * c
-        # the hull has moved on during the step: predict its position at t + dt (eq. 3.64)
-        x, y = x + vx * dt_s, y + vy * dt_s
-        if self._fade is None and self.sea.is_regular and self._pick_xyz is not None:
-            # the foils' x, y, z go in as the picked tuple (no array per step)
-            wave_kernel.regular_step(self.sea.kernel_regular, t_s + dt_s, x, y, yaw, vx, vy,
-                                     self._pick_xyz(inputs), self._span_array, self._out)
-            out = self._template.copy()         # a dict of the same keys: no resizing
-            out.update(zip(self.output_signals, self._out.tolist()))
-            return out
-        foil_xyz = {f: pick(inputs) for f, pick in self._pick_foil_xyz}
-        return self._outputs(t_s + dt_s, (x, y, yaw, vx, vy), foil_xyz)
+        """Elevation and orbital flow at ``t_s + dt_s`` [s] from the step n-1 positions
+        (``wave_kernel.whole_step`` outside a crossfade)."""
+        self._inputs[:] = self._pick(inputs)
+        if self._fade is None:
+            wave_kernel.whole_step(t_s, dt_s, self._inputs, self._out, self._args)
+            return self._named(self._out)
+        lcg = wave_kernel.predicted_lcg(dt_s, self._inputs, self._heading)
+        return self._faded(t_s + dt_s, lcg, self._inputs)
