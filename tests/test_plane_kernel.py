@@ -37,24 +37,31 @@ def _hull(sets):
 
 
 def _held(hull, speed_m_s=0.8):
-    """A hold of the hull at speed (no foils: their inputs all zero)."""
+    """A hold of the hull at speed (no foils: their inputs all zero): (held, free struts)."""
     hull.y[1] = speed_m_s
-    inputs = {name: 0.0 for name in hull.input_signals}
-    return hull._hold(inputs)
+    held, n = hull_kernel.hold_step(0.0, np.zeros(len(hull.input_signals)), hull._args)
+    return held, hull._strut_buf[:n]
+
+
+def _plane_step(hull, forced=False):
+    """plane_kernel's ``step`` of a step without drift, lateral flow or crossfade."""
+    step = np.zeros(plane_kernel.N_STEP)
+    hull_kernel.fill_plane_step(step, hull.delta, 0.0, 0.0, forced, False, hull._args)
+    return step
 
 
 @pytest.mark.parametrize('speed_m_s', [0.0, 0.4, 1.1])
 def test_the_plane_at_rest_steps_as_the_vertical_kernel(speed_m_s):
     hull = _hull(['waves.heading=head'])
-    held = _held(hull, speed_m_s)
-    y = (0.0, speed_m_s, 0.01, -0.02, 0.003, 0.01, 0.0, 0.0, hull.y[8], 0.0)
+    held, struts = _held(hull, speed_m_s)
+    y = (0.0, speed_m_s, 0.01, -0.02, 0.003, 0.01, 0.0, 0.0, float(hull.y[8]), 0.0)
     sea = hull.sea
-    rest = hull_kernel.advance(held.packed, sea.kernel_sea, sea.kernel_components,
-                               hull._phasor_rows, held.strut_array, y, 2.0, 0.005, 3, 2.015)
-    seas = hull._kernel_sea(sea, held.phasors) * 2
-    step, flow = hull._plane_step(held)
-    moving = plane_kernel.advance(held.packed, seas, held.strut_array, hull._man, hull._surf,
-                                  *hull._cross_tables, step, flow, y, 2.0, 0.005, 3, 2.015)
+    rest = hull_kernel.advance(held, sea.kernel_sea, sea.kernel_components,
+                               hull._phasor_rows, struts, y, 2.0, 0.005, 3, 2.015)
+    seas = (sea.kernel_sea, sea.kernel_components, hull._phasor_rows) * 2
+    moving = plane_kernel.advance(held, seas, struts, hull._man, hull._surf,
+                                  *hull._cross_tables, _plane_step(hull), hull._no_flow, y,
+                                  2.0, 0.005, 3, 2.015)
     assert moving == rest
     assert moving[0][7] == 0.0 and moving[0][9] == 0.0       # no sway, no yaw rate
 
@@ -63,13 +70,12 @@ def test_the_plane_at_rest_steps_as_the_vertical_kernel(speed_m_s):
 def test_a_rudder_turns_the_plane_kernels_vessel(rudder_deg):
     hull = _hull(['waves.heading=head'])
     hull.delta = math.radians(rudder_deg)
-    held = _held(hull)
-    seas = hull._kernel_sea(hull.sea, held.phasors) * 2
-    step, flow = hull._plane_step(held)
-    y = (0.0, 0.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, hull.y[8], 0.0)
-    _, d, _ = plane_kernel.advance(held.packed, seas, held.strut_array, hull._man,
-                                   hull._surf, *hull._cross_tables, step, flow, y, 10.0, 0.015,
-                                   1, 10.015)
+    held, struts = _held(hull)
+    seas = (hull.sea.kernel_sea, hull.sea.kernel_components, hull._phasor_rows) * 2
+    y = (0.0, 0.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, float(hull.y[8]), 0.0)
+    _, d, _ = plane_kernel.advance(held, seas, struts, hull._man, hull._surf,
+                                   *hull._cross_tables, _plane_step(hull, forced=True),
+                                   hull._no_flow, y, 10.0, 0.015, 1, 10.015)
     # delta > 0 (trailing edge to port) with the rudder aft: the bow turns to port, r' > 0;
     # the rudder's lift pushes the stern to starboard, v' < 0
     assert math.copysign(1.0, d[9]) == math.copysign(1.0, rudder_deg)
@@ -79,12 +85,12 @@ def test_a_rudder_turns_the_plane_kernels_vessel(rudder_deg):
 @pytest.mark.parametrize('t_s', [9.0, 10.0, 10.7, 12.0, 13.5])
 def test_a_crossfade_blends_the_two_seas_forces(t_s):
     hull = _hull(OBLIQUE)
-    held = _held(hull)
-    new = hull._kernel_sea(hull.sea, held.phasors)
+    _held(hull)
+    new = (hull.sea.kernel_sea, hull.sea.kernel_components, hull._phasor_out)
     old_sea = SeaState.regular(amplitude_m=0.2, frequency_hz=0.3, heading='head',
                                axis_rad=0.4)
     old = hull._kernel_sea(old_sea, hull._phasors(hull.excitation, 0.8))
-    step, _ = hull._plane_step(held)
+    step = _plane_step(hull, forced=True)
     step[plane_kernel.FADE:] = (1.0, 10.0, 3.0)
     work, out = np.empty((5, 4)), np.empty(5)
     x, y = 1.3, -0.7
@@ -111,8 +117,8 @@ def test_the_lateral_flow_at_the_surfaces_is_kinematics(sea):
         x, y, psi, U, v, t = (float(a) for a in rng.uniform(-3.0, 3.0, 6))
         t = abs(t) * 5.0
         hull.y[0], hull.y[1], hull.y[6], hull.y[7], hull.y[8] = x, U, y, v, psi
-        hull._t_hold = t
-        flow = hull._surface_flow()
+        assert hull_kernel.surface_flow(t, hull._args)
+        flow = hull._args[hull_kernel.FLOW].tolist()
         c, s = math.cos(psi), math.sin(psi)
         for (xs, depth), (v0, dv) in zip(hull.maneuvering.surfaces, flow):
             u_lat, _, du_lat, _, _ = hull.sea.kinematics(x + xs * c, -depth, t, U * c - v * s,

@@ -36,9 +36,10 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from wavefoil_twin.core import hull_kernel
 from wavefoil_twin.core.foil import FoilParams
 from wavefoil_twin.core.strip_theory import StripTheory
-from wavefoil_twin.core.theodorsen import TheodorsenTable, interp1
+from wavefoil_twin.core.theodorsen import TheodorsenTable
 from wavefoil_twin.core.waves import SeaState
 
 # mean added resistance in head seas: the thesis' eq. 3.55 on the time-domain state (Joosen
@@ -96,7 +97,8 @@ class SpectralAddedResistance:
     R(U) = sum_j a_j^2 R_AW(omega_j, U) / zeta_a^2 over the sea's components (the second-order
     mean force of a sum of waves is the sum of theirs; Gerritsma and Beukelman's spectral
     form), on ``speeds_m_s``; ``__call__`` interpolates linearly and holds the end values
-    outside the grid.
+    outside the grid (``hull_kernel.table_value`` on ``kernel_table``, the rows speeds and
+    values, which the hull's compiled step reads).
     """
 
     def __init__(self, strip: StripTheory, hull, foils: Mapping[str, FoilParams],
@@ -115,9 +117,10 @@ class SpectralAddedResistance:
                                                       speed_m_s=u, heading=heading)
                       for w in grid]
             self.values_n.append(float(a2 @ np.interp(omegas, grid, per_a2)))
+        self.kernel_table = np.array([self.speeds_m_s, self.values_n], dtype=float)
 
     def __call__(self, speed_m_s: float) -> float:
-        return interp1(self.speeds_m_s, self.values_n, speed_m_s)
+        return hull_kernel.table_value(self.kernel_table, float(speed_m_s))
 
 
 # the mean force's speed: the surge speed low-passed over this many of the sea's peak periods
@@ -135,29 +138,27 @@ class MeanSpeedAddedResistance:
     first-order low-pass of time constant MEAN_SPEED_PERIODS peak periods, which passes the
     surge's slow changes (its time constant m / (dR/dU) is 40-400 s for the 5 m AutoNaut at
     0.5-0.03 m/s) and not the waves'.
+
+    The low-pass is ``hull_kernel.mean_speed`` on ``state`` (started, t [s], mean speed
+    [m/s]), which the hull's compiled step advances in place with a SpectralAddedResistance
+    ``table``.
     """
 
     def __init__(self, table, sea: SeaState):
         self.table = table
         peak = int(np.argmax(np.asarray(sea.amplitudes_m)))
         self.tau_s = MEAN_SPEED_PERIODS * 2.0 * math.pi / float(sea.omegas_rad_s[peak])
-        self._state: tuple[float, float] | None = None     # (t [s], mean speed [m/s])
+        self.state = np.zeros(3)
 
     def at(self, speed_m_s: float, t_s: float) -> float:
         """R_AW [N] at the mean speed, the low-pass advanced to ``t_s`` [s] with ``speed_m_s``."""
-        if self._state is None:
-            u = speed_m_s
-        else:
-            t0, u = self._state
-            if t_s > t0:
-                u += (speed_m_s - u) * -math.expm1(-(t_s - t0) / self.tau_s)
-        self._state = (t_s, u)
-        return self.table(u)
+        return self.table(hull_kernel.mean_speed(self.state, self.tau_s, float(speed_m_s),
+                                                 float(t_s)))
 
     @property
     def mean_speed_m_s(self) -> float | None:
         """The low-passed speed of the last ``at`` [m/s] (None before the first)."""
-        return None if self._state is None else self._state[1]
+        return float(self.state[2]) if self.state[0] != 0.0 else None
 
 
 def mean_speed_table(strip: StripTheory, hull, foils: Mapping[str, FoilParams],

@@ -1,5 +1,5 @@
-"""Compiled per-step hold of the hull stepper (core/hull.py): what ``HullStepper._hold`` holds
-over one macro step, in one call.
+"""Compiled per-step hold of the hull stepper (core/hull.py): what the hull's step holds over
+one macro step (hull_kernel.hold_step), in one call.
 
 At the step's speed and encounter frequency: the strip-theory coefficients (eq. 3.4-3.13, one
 row of ``StripTheory``'s tabulated sums interpolated in log omega), the wave excitation
@@ -295,7 +295,7 @@ def hold(consts, rows, theodorsen, levers, wave, diff, comp, edge, y, accel, val
     phasors go into ``out_phasors`` (3, n_comp), the free struts into the rows of ``struts``.
 
     Returns (minv, stiffness, damping, (fz, my, fx), raw, c_res, mask, n_struts, clamped,
-    (a33, b33, b35, b55)): the inverse mass matrix, C + K and B as in ``_Held``, the foil
+    (a33, b33, b35, b55)): the inverse mass matrix, C + K and B as hull_kernel's ``held``, the foil
     force sums, R_AW [N], the resistance coefficient R_SW + R_W + R_APP = c_res U |U|
     [kg/m], the locked foils' bit mask, the number of struts, whether omega_e left the table.
     """

@@ -46,10 +46,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from wavefoil_twin.core import hold_kernel, hull_kernel, plane_kernel, sea_kernel
+from wavefoil_twin.core import hold_kernel, hull_kernel, plane_kernel
 from wavefoil_twin.core.environment import GRAVITY_M_S2, WATER_DENSITY_KG_M3
 from wavefoil_twin.core.frames import exact_cos_sin
-from wavefoil_twin.core.lifting_surface import rudder_angle_after
 from wavefoil_twin.core.resistance import ResistanceParams, calm_water_resistance_n
 from wavefoil_twin.core.signals import CONTROL, HULL, names_of
 from wavefoil_twin.core.strip_theory import Excitation, StripTheory
@@ -60,9 +59,7 @@ from wavefoil_twin.core.windage import WindageParams
 from wavefoil_twin.errors import TwinConfigError
 
 SURGE_MODES = ('free', 'locked', 'towed')
-EXCITATION_YAW_STEP_RAD = math.radians(1.0)
-_NO_STRUTS = np.empty((0, 9))
-_NO_VALUES = np.empty(0)
+EXCITATION_YAW_STEP_RAD = hull_kernel.EXCITATION_YAW_STEP_RAD
 # mean added resistance in following seas: none (thesis 3.2.4, after Journee 1976) or the
 # radiated-energy method (core/added_resistance.py)
 FOLLOWING_ADDED_RESISTANCE = ('none', 'gerritsma_beukelman')
@@ -142,31 +139,6 @@ class _Strut(NamedTuple):
     pivot_rate_m_s: float       # z_P0': its vertical rate
 
 
-@dataclass(slots=True)
-class _Held:
-    """What one macro step with the horizontal plane in play holds (core/plane_kernel.py)."""
-
-    # the step's constants packed as hull_kernel's ``held`` (coefficients, foil forces and
-    # their slope, R_AW, resistance coefficient, heading), and the free foils' struts (the
-    # strut force solved with the hull), a _Strut's fields per row
-    packed: tuple[float, ...]
-    strut_array: np.ndarray
-    raw: float                         # R_AW [N]
-    # (P3, P5, P1, P2, P6) per component, complex arrays (P3-P1 views of the buffer the next
-    # hold overwrites); P2, P6 None: no sway force
-    phasors: tuple
-    fade: tuple | None = None          # crossfade: (t0, duration, old sea, old phasors)
-    # the inverse sway-yaw mass matrix (None: heading held, no sway) and the rudder angle over
-    # the step [rad]
-    plane: tuple[float, float, float, float] | None = None
-    delta: float = 0.0
-    drift: tuple[float, float] = (0.0, 0.0)     # mean sway force [N], yaw moment [N m]
-    # the waves' lateral orbital velocity at each lifting surface and its rate [m/s, m/s^2],
-    # extrapolated over the step; None: no lateral flow (head and following seas)
-    wave_flow: tuple[tuple[float, float], ...] | np.ndarray | None = None
-    forced: bool = False        # rudder, drift, lateral flow or wind on the horizontal plane
-
-
 def _pivot_heave(x: float, d: float, h: float, hd: float, qd: float, sq: float,
                  cq: float) -> tuple[float, float]:
     """Height [m] and vertical rate [m/s] of a foil pivot at (x, -d) from the centre of rotation,
@@ -186,12 +158,17 @@ class HullStepper:
     ``maneuvering``: a core.maneuvering.Maneuvering for the sway-yaw loads and added masses,
     or None (heading held, no sway).
 
-    The RK4 substeps run in the compiled kernel core/hull_kernel.py while the horizontal plane
-    is at rest (``_plane_at_rest``), else in core/plane_kernel.py (the manoeuvring loads,
-    the lateral wave forces and flow, the wind, a crossfading sea), which shares the first's
-    strut and heave-pitch functions. The per-step hold (``_hold``: strip-theory
-    coefficients, phasors, resistance, added resistance, the foils' sums and struts) is the
-    compiled kernel core/hold_kernel.py, its tables packed once here (``_hold_tables``).
+    The whole step is the compiled kernel ``core.hull_kernel.whole_step`` (``compiled_step``):
+    the rudder, the per-step hold (core/hold_kernel.py: strip-theory coefficients, phasors,
+    resistance, added resistance, the foils' sums and struts), the horizontal plane's terms
+    and the RK4 substeps, in core/hull_kernel.py while the horizontal plane is at rest, else
+    in core/plane_kernel.py (the manoeuvring loads, the lateral wave forces and flow, the
+    wind). Python keeps what the kernel cannot do: rebuilding the excitation after a turn
+    (``_turn_excitation``, when ``hull_kernel.whole_step_ready`` says so) and the steps of a
+    crossfading sea (``_fade_step``), which call the same kernels around their own wave terms.
+
+    The state lives in the arrays of the kernel's ``args`` (``y``, the rudder angle ``delta``,
+    the current), so setting them here sets the compiled step's state.
     """
 
     name = 'hull'
@@ -204,7 +181,7 @@ class HullStepper:
         self.maneuvering = maneuvering
         # sea -> R_AW(U) [N] for following seas (core/added_resistance.py), or None
         self._following_resistance = following_resistance
-        # the same for head seas, or None: Joosen's eq. 3.55 on the state (_added_resistance)
+        # the same for head seas, or None: Joosen's eq. 3.55 on the state (hold_kernel)
         self._head_resistance = head_resistance
         self._following_raw = self._following_table(sea)
         self.c = strip.stations.restoring_coefficients(params.rho_kg_m3, params.g_m_s2)
@@ -214,34 +191,61 @@ class HullStepper:
                                    ('force_x_n', 'force_z_n', 'moment_y_nm', 'inertia_z_kg',
                                     'strut_stiffness_n_m', 'strut_damping_n_s_m',
                                     'heave_rate_m_s', 'relative_heave_accel_m_s2'))
-        # every foil's eight inputs in the order above, in one C call per step
-        self._pick_foils = operator.itemgetter(*self.input_signals) if self.foil_ids else None
         self._rudder = getattr(getattr(maneuvering, 'params', None), 'rudder', None)
         if self._rudder is not None:
             self.input_signals += (CONTROL.rudder_angle_rad,)
+        # every input in the order above, in one C call per step (one name: itemgetter's
+        # scalar, which fills the array as well)
+        names = self.input_signals
+        self._pick = operator.itemgetter(*names) if names else (lambda inputs: ())
+        self._inputs = np.zeros(len(names))
+        self._out = np.empty(len(self.output_signals))
         self._plane = self._plane_matrix()
         self._surge_free = params.surge == 'free'
         self._surge = (float(params.surge_mass_kg), float(self._surge_free))   # hull_kernel
-        self._accel = (0.0, 0.0)            # heave and pitch accelerations at the step start
         self._hold_tables()
         u0 = params.towed_speed_m_s if params.surge == 'towed' else (
             0.0 if params.surge == 'locked' else params.initial_speed_m_s)
-        # floats: the compiled step takes the state as a float64 tuple (a YAML 0 is an int)
-        self.y = [0.0, float(u0), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, float(params.initial_yaw_rad), 0.0]
-        self.delta = 0.0                    # rudder angle [rad], + turns to port
-        self._set = (0.0, 0.0, 0.0)         # current's set: (t0, east, north) at t0 [s, m, m]
-        self.current = params.current_m_s
+        # the state, whole_step's arrays (hull_kernel.Y ... GROUND): written in place
+        self.y = np.array([0.0, u0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, params.initial_yaw_rad, 0.0],
+                          dtype=float)
+        self._accel = np.zeros(2)           # heave and pitch accelerations at the step start
+        # (valid, t, fz, my, fx, locked mask) of the previous step's foil inputs
+        self._previous = np.zeros(6)
+        self._status = np.zeros(hull_kernel.N_STATUS)      # rudder angle, clamped count
+        self._ground = np.zeros(hull_kernel.N_GROUND)      # the current's set and velocity
+        self._ground[hull_kernel.CURRENT_E:] = params.current_m_s
         # the wind (ENU velocity of the air [m/s]) on the above-water profile, or None
         self._windage = params.windage if params.wind_m_s != (0.0, 0.0) else None
         self._wind_m_s = params.wind_m_s
         self._plane_tables()
         self._reflection: tuple = (None, None)     # (sea, R^2 per component and station)
-        self._build_excitation(sea)
-        # (valid, t, fz, my, fx, locked mask) of the previous step's foil inputs
-        self._previous = np.zeros(6)
         self._fade: tuple | None = None     # (old sea, old excitation, t0, duration)
-        self._t_hold = 0.0                  # start time of the step being held
+        self._build_excitation(sea)
+        self._pack_args()
         self._load_kernels()
+
+    @property
+    def delta(self) -> float:
+        """The rudder angle [rad], + turns to port."""
+        return float(self._status[hull_kernel.DELTA])
+
+    @delta.setter
+    def delta(self, value: float) -> None:
+        self._status[hull_kernel.DELTA] = value
+
+    @property
+    def current(self) -> tuple[float, float]:
+        """The current's (east, north) velocity [m/s]."""
+        return (float(self._ground[hull_kernel.CURRENT_E]),
+                float(self._ground[hull_kernel.CURRENT_N]))
+
+    @property
+    def clamped_count(self) -> int:
+        """How many of this hull's steps had their encounter frequency clamped to the strip
+        theory's table (the compiled hold's count; ``strip.clamped_count`` counts the strip
+        theory's own Python look-ups)."""
+        return int(self._status[hull_kernel.CLAMPED])
 
     def _plane_matrix(self) -> tuple[float, float, float, float] | None:
         """Inverse of the sway-yaw mass matrix [[m + a22, a26], [a26, Izz + a66]]."""
@@ -281,38 +285,69 @@ class HullStepper:
         self._surfaces = np.array(man.surfaces if man is not None else (),
                                   dtype=float).reshape(-1, 2)
 
-    def _load_kernels(self) -> None:
-        """Load (on the first run compile) the step's kernels with the argument types of this
-        hull's steps, at build time rather than in a node's first step callback: the at-rest
-        step, and the plane's with a manoeuvring model or wind. Nothing of the state moves
-        (a scratch force-slope state; the hold's buffers are rewritten every step)."""
-        args = self._hold_args({name: 0.0 for name in self.input_signals})
-        previous = np.zeros_like(self._previous)
-        sea = self.sea
-        hull_kernel.rest_step(*args[:10], previous, *args[11:], sea.kernel_sea,
-                              sea.kernel_components, 1.0, 0, 0.0)
-        if self._plane is None and self._windage is None:
-            return
-        plane_kernel.advance((1.0,) * hull_kernel.N_HELD, (sea.kernel_sea,
-                             sea.kernel_components, self._phasor_out) * 2, self._strut_buf[:0],
-                             self._man, self._surf, *self._cross_tables,
-                             np.zeros(plane_kernel.N_STEP), self._no_flow, (0.0,) * 10, 0.0,
-                             1.0, 0, 0.0)
+    def _step_constants(self) -> np.ndarray:
+        """whole_step's ``k`` (hull_kernel.K_SUBSTEPS ...) for this sea and excitation."""
+        hk, exc = hull_kernel, self.excitation
+        k = np.zeros(hk.N_K)
+        k[hk.K_SUBSTEPS] = self.substeps
+        if self._rudder is not None:
+            k[hk.K_RUDDER], k[hk.K_RUDDER_INDEX] = 1.0, self.input_signals.index(
+                CONTROL.rudder_angle_rad)
+            k[hk.K_MAX_ANGLE] = self._rudder.max_angle_rad
+            k[hk.K_MAX_RATE] = self._rudder.max_rate_rad_s
+        table, k[hk.K_JOOSEN] = self._added_resistance_mode()
+        if table:
+            k[hk.K_USE_TABLE], k[hk.K_TABLE_TAU] = 1.0, self._following_raw.tau_s
+            k[hk.K_TABLE_COS] = abs(self._cos_mu)
+        k[hk.K_PEAK_KX], k[hk.K_PEAK_SOM] = self._peak_rate
+        k[hk.K_PLANE], k[hk.K_LATERAL] = self._plane is not None, exc.lateral
+        k[hk.K_YAW] = exc.yaw_rad
+        k[hk.K_DRIFT_Y], k[hk.K_DRIFT_N] = self._drift
+        k[hk.K_WIND] = self._windage is not None
+        k[hk.K_WIND_E], k[hk.K_WIND_N] = self._wind_m_s
+        return k
 
-    def _plane_step(self, held: _Held) -> tuple[np.ndarray, np.ndarray]:
-        """core/plane_kernel.py's ``step`` and ``flow`` of the step ``held``."""
-        k = plane_kernel
-        step = np.zeros(k.N_STEP)
-        step[k.DELTA], (step[k.DRIFT_Y], step[k.DRIFT_N]) = held.delta, held.drift
-        step[k.FORCED], step[k.HAS_FLOW] = held.forced, held.wave_flow is not None
-        (step[k.WIND_E], step[k.WIND_N]), (step[k.CURRENT_E], step[k.CURRENT_N]) = \
-            self._wind_m_s, self.current
-        flow = self._no_flow if held.wave_flow is None else np.asarray(held.wave_flow, float)
-        return step, flow
+    def _pack_args(self) -> None:
+        """whole_step's ``args`` (core/hull_kernel.py, Y ... SPECTRUM): the state arrays
+        themselves, then this sea's and excitation's constants and the scratch buffers."""
+        sea, exc, raw = self.sea, self.excitation, self._following_raw
+        table = self._added_resistance_mode()[0]
+        # the sea's tabulated added resistance (a MeanSpeedAddedResistance of a
+        # SpectralAddedResistance): its low-pass state and its (speeds, values) rows
+        mean, rows = (raw.state, raw.table.kernel_table) if table else (np.zeros(3),
+                                                                       np.zeros((2, 1)))
+        self._args = (
+            self.y, self._accel, self._previous, self._status, mean, self._ground,
+            self._step_constants(), self._kernel_tables,
+            (exc.kernel_diff, exc.kernel_comp, exc.kernel_edge), sea.kernel_sea,
+            sea.kernel_components, self._phasor_out, self._phasor_rows, self._strut_buf,
+            self._surge, rows, self._man, self._surf, tuple(self._cross_tables),
+            self._surfaces, np.empty_like(self._no_flow), self._no_flow,
+            np.zeros(plane_kernel.N_STEP), sea.kernel_regular, sea.kernel_irregular,
+            sea.kernel_spectrum)
+
+    def compiled_step(self) -> tuple[str, tuple] | None:
+        """``('hull', args)`` for ``hull_kernel.whole_step`` (core/stepper.py), or None while
+        the sea crossfades (``set_sea_state`` with a transition; Python's ``_fade_step``, the
+        step that ends it included). Before each step ``hull_kernel.whole_step_ready(args)``
+        must hold, else ``step`` rebuilds the excitation and the args change."""
+        return None if self._fade is not None else ('hull', self._args)
+
+    def _load_kernels(self) -> None:
+        """Load (on the first run compile) the whole step's kernel with the argument types of
+        this hull, at build time rather than in a node's first step callback. Nothing of the
+        state moves (copies of the state arrays; the buffers are rewritten every step)."""
+        args = list(self._args)
+        for i in range(hull_kernel.K):
+            args[i] = args[i].copy()
+        args = tuple(args)
+        hull_kernel.whole_step_ready(args)
+        hull_kernel.whole_step(0.0, 1.0e-3, self._inputs.copy(), self._out.copy(), args)
 
     def _build_excitation(self, sea: SeaState, yaw_rad: float | None = None) -> None:
-        """The excitation of ``sea`` on heading ``yaw_rad`` (default: the present yaw)."""
-        yaw = self.y[8] if yaw_rad is None else yaw_rad
+        """The excitation of ``sea`` on heading ``yaw_rad`` (default: the present yaw); the
+        caller packs the args."""
+        yaw = float(self.y[8]) if yaw_rad is None else yaw_rad
         self.excitation = Excitation(self.strip, sea, yaw_rad=yaw,
                                      froude_krylov_exponent=self.p.froude_krylov_exponent)
         self._peak = int(np.argmax(sea.amplitudes_m))
@@ -330,8 +365,7 @@ class HullStepper:
         # the speed: once per excitation
         self._phasor_out = np.empty((5, sea.amplitudes_m.size), complex)
         self._phasor_rows = self._phasor_out[:3]
-        self._lateral_phasors = self.excitation.lateral_phasors()
-        self._phasor_out[3:] = self._lateral_phasors
+        self._phasor_out[3:] = self.excitation.lateral_phasors()
         # mean lateral drift (core/wave_drift.py): the direction of travel of each component
         # relative to the heading, mu = a - yaw (+ pi for s = -1)
         travel = sea.axes_rad - yaw + (0.0 if sea.sign > 0 else math.pi)
@@ -346,7 +380,7 @@ class HullStepper:
         """Change the sea without restarting: rebuild the excitation and crossfade the forces.
 
         The wave forces fade from the old sea to the new one (half cosine, as
-        ``WaveStepper.set_sea_state``).
+        ``WaveStepper.set_sea_state``); ``compiled_step`` is None until the fade is over.
 
         Parameters
         ----------
@@ -371,17 +405,17 @@ class HullStepper:
         self._fade = (*old, float(t_s), float(transition_s)) if transition_s > 0.0 else None
         self.sea = sea
         self._following_raw = self._following_table(sea)
+        self._pack_args()
 
     def set_current(self, current_m_s: tuple[float, float], t_s: float) -> None:
         """Change the current to (east, north) [m/s] from ``t_s`` [s] on; the set so far is
         kept, so the position over ground stays continuous."""
-        self._set = (t_s, *self._ground_offset(t_s))
-        self.current = (float(current_m_s[0]), float(current_m_s[1]))
-
-    def _ground_offset(self, t_s: float) -> tuple[float, float]:
-        """The current's set [m] (east, north) from t = 0 to ``t_s``."""
-        t0, e0, n0 = self._set
-        return e0 + self.current[0] * (t_s - t0), n0 + self.current[1] * (t_s - t0)
+        g, hk = self._ground, hull_kernel
+        t0, (ce, cn) = float(g[hk.SET_T0]), self.current
+        g[hk.SET_E] = g[hk.SET_E] + ce * (t_s - t0)
+        g[hk.SET_N] = g[hk.SET_N] + cn * (t_s - t0)
+        g[hk.SET_T0] = t_s
+        g[hk.CURRENT_E:] = float(current_m_s[0]), float(current_m_s[1])
 
     def calm_water_resistance_n(self, speed_m_s: float) -> float:
         """Calm-water resistance at speed U [m/s]: R_SW + R_W + R_APP [N], signed to oppose
@@ -392,10 +426,6 @@ class HullStepper:
     def _following_table(self, sea: SeaState):
         table = self._following_resistance if sea.sign > 0 else self._head_resistance
         return None if table is None else table(sea)
-
-    def _omega_e(self, speed_m_s: float) -> float:
-        kx, som = self._peak_rate
-        return abs(kx * speed_m_s - som)
 
     def _hold_tables(self) -> None:
         """The hold kernel's tables (core/hold_kernel.py): the foils' levers, Theodorsen's
@@ -435,58 +465,6 @@ class HullStepper:
         consts[k.W_N], consts[k.W_GL], consts[k.W_UMIN] = self._wave_consts
         return consts
 
-    def _hold_args(self, inputs) -> tuple:
-        """``hull_kernel.packed_hold``'s arguments at the step start (core/hold_kernel.py's
-        tables and this excitation's, the state, the foils' inputs, the added resistance's
-        mode: Joosen's factor, or the sea's tabulated value in following seas)."""
-        exc = self.excitation
-        table, joosen = self._added_resistance_mode()
-        raw_table = float(self._table_added_resistance(self.y[1])) if table else 0.0
-        return (self._kernel_tables, (exc.kernel_diff, exc.kernel_comp, exc.kernel_edge),
-                tuple(self.y), self._accel, self._foil_values(inputs), joosen, table,
-                raw_table, self._phasor_rows, self._strut_buf, self._previous, self._t_hold,
-                self._surge)
-
-    def _hold_packed(self, inputs) -> tuple[tuple[float, ...], int]:
-        """The step's constants as core/hull_kernel.py takes them (its ``held``: core/
-        hold_kernel.hold's coefficients, the foil force sums and their slope, the added and
-        the calm-water resistance, the heading), and the number of free struts, whose rows
-        the hold kernel wrote into ``_strut_buf``; the phasors it wrote into ``_phasor_rows``."""
-        held, n, clamped = hull_kernel.packed_hold(*self._hold_args(inputs))
-        self.strip.clamped_count += clamped
-        return held, n
-
-    def _hold(self, inputs) -> _Held:
-        """What the step holds for the kernels (``_Held``): ``_hold_packed`` and the
-        horizontal plane's and the crossfade's terms."""
-        U = self.y[1]
-        exc = self.excitation
-        packed, n = self._hold_packed(inputs)
-        p2 = p6 = None
-        if exc.lateral:
-            p2, p6 = self._lateral_phasors
-        out = self._phasor_rows
-        held = _Held(packed, self._strut_buf[:n], packed[hull_kernel.RAW],
-                     (out[0], out[1], out[2], p2, p6), plane=self._plane, delta=self.delta)
-        if self._plane is not None:
-            if self._drift[0] != 0.0 or self._drift[1] != 0.0:
-                held.drift = self._held_drift()
-            # waves along (or against) the heading the excitation was built on: no lateral flow
-            if self.excitation.lateral or self._fade is not None or \
-                    self.y[8] != self.excitation.yaw_rad:
-                held.wave_flow = self._surface_flow()
-            # what forces the horizontal plane besides its own motion and the first-order
-            # sway force (checked in every RK4 stage)
-            held.forced = (held.delta != 0.0 or held.drift[0] != 0.0
-                           or held.wave_flow is not None or self._windage is not None)
-        if self._fade is not None:
-            old_sea, old_excitation, t0, duration = self._fade
-            if self._t_hold >= t0 + duration:
-                self._fade = None
-            else:
-                held.fade = (t0, duration, old_sea, self._phasors(old_excitation, U))
-        return held
-
     def _added_resistance_mode(self) -> tuple[bool, float]:
         """(whether the sea's tabulated added resistance applies, the factor of Joosen's):
         the table in following seas when there is one, else eq. 3.55 in head seas."""
@@ -495,58 +473,6 @@ class HullStepper:
         # oblique seas the wave number along the course is k cos(mu) (Salvesen 1978), so the
         # resistance takes -cos(mu): 1 in head seas, 0 abeam
         return table, (-self._cos_mu if not table and self._cos_mu < 0.0 else 0.0)
-
-    def _table_added_resistance(self, U: float) -> float:
-        """The sea's tabulated mean force [N] at the mean speed (on the heading it was built
-        for), along the course: |cos(mu)| of the sea's travel to the heading."""
-        return (self._following_raw.at(U, self._t_hold) * self.sea.ramp(self._t_hold) ** 2
-                * abs(self._cos_mu))
-
-    def _foil_values(self, inputs) -> np.ndarray:
-        """Every foil's eight inputs (``input_signals`` order) as the hold kernel takes them."""
-        return np.array(self._pick_foils(inputs), dtype=float) if self._pick_foils else \
-            _NO_VALUES
-
-    def _surface_flow(self) -> tuple[tuple[float, float], ...] | np.ndarray | None:
-        """The lateral orbital velocity (+ port) and its rate at the struts and the rudder,
-        at the step start: the keels and the rudder see the flow at their own positions
-        (outside a crossfade: core/plane_kernel.py and core/sea_kernel.py, into an (n, 2)
-        array)."""
-        if self.sea.along(self.y[8]) and self._fade is None:
-            return None
-        x, U, _, _, _, _, y, v, psi, _ = self.y
-        if self._fade is None:
-            sea, flow = self.sea, np.empty((len(self._surfaces), 2))
-            if sea.is_regular:
-                plane_kernel.regular_surface_flow(sea.kernel_regular, self._surfaces, x, y,
-                                                  psi, U, v, self._t_hold, flow)
-            else:
-                sea_kernel.surface_flow(sea.kernel_irregular, sea.kernel_components,
-                                        sea.kernel_spectrum, sea.ramp(self._t_hold),
-                                        self._surfaces, x, y, psi, U, v, self._t_hold, flow)
-            return flow
-        c, s = math.cos(psi), math.sin(psi)
-        vx, vy, across = U * c - v * s, U * s + v * c, psi + 0.5 * math.pi
-        t = self._t_hold
-        old, _, t0, duration = self._fade
-        w = crossfade_weight(t, t0, duration)
-        seas = ((self.sea, w), (old, 1.0 - w))
-        flow = []
-        for xs, depth in self.maneuvering.surfaces:
-            px, py = x + xs * c, y + xs * s
-            v0 = dv = 0.0
-            for sea, w in seas:
-                u_lat, _, du_lat, _, _ = sea.kinematics(px, -depth, t, vx, py, vy, across)
-                v0, dv = v0 + w * u_lat, dv + w * du_lat
-            flow.append((v0, dv))
-        return tuple(flow)
-
-    def _held_drift(self) -> tuple[float, float]:
-        """The mean drift force and moment at the step start: steady-state means, they grow
-        with the square of the starting ramp (as the added resistance)."""
-        fy, nz = self._drift
-        r2 = self.sea.ramp(self._t_hold) ** 2
-        return fy * r2, nz * r2
 
     @staticmethod
     def _phasors(excitation: Excitation, U) -> tuple:
@@ -558,16 +484,16 @@ class HullStepper:
         return (*excitation.phasors(U), p2, p6)
 
     def _turn_excitation(self) -> None:
-        """Rebuild the excitation once the yaw has left its heading by a step (module doc)."""
-        yaw = self.y[8]
-        if abs(yaw - self.excitation.yaw_rad) <= EXCITATION_YAW_STEP_RAD:
-            return
+        """Rebuild the excitation on the present yaw once it has left the excitation's
+        heading by a step (module doc; ``hull_kernel.whole_step_ready`` is False)."""
+        yaw = float(self.y[8])
         self._build_excitation(self.sea, yaw)
         if self._fade is not None:
             old_sea, _, t0, duration = self._fade
             old = Excitation(self.strip, old_sea, yaw_rad=yaw,
                              froude_krylov_exponent=self.p.froude_krylov_exponent)
             self._fade = (old_sea, old, t0, duration)
+        self._pack_args()
 
     @staticmethod
     def _kernel_sea(sea: SeaState, phasors) -> tuple:
@@ -586,108 +512,88 @@ class HullStepper:
                                        np.empty(5))
 
     # -- stepper ----------------------------------------------------------------------------
-    def _outputs(self, t_s: float, accel, forces) -> dict[str, float]:
-        x, U, h, hd, q, qd, y, v, psi, r = self.y
-        res, raw, f1 = forces
-        cp, sp = math.cos(psi), math.sin(psi)
-        set_e, set_n = self._ground_offset(t_s)
-        ce, cn = self.current
-        return {
-            HULL.x_m: x, HULL.surge_speed_m_s: U, HULL.surge_accel_m_s2: accel[0],
-            HULL.heave_m: h, HULL.heave_rate_m_s: hd, HULL.heave_accel_m_s2: accel[1],
-            HULL.pitch_rad: q, HULL.pitch_rate_rad_s: qd, HULL.pitch_accel_rad_s2: accel[2],
-            HULL.encounter_frequency_rad_s: self._omega_e(U),
-            HULL.resistance_n: res, HULL.added_resistance_n: raw, HULL.wave_surge_force_n: f1,
-            HULL.y_m: y, HULL.yaw_rad: psi, HULL.sway_speed_m_s: v,
-            HULL.sway_accel_m_s2: accel[3], HULL.yaw_rate_rad_s: r,
-            HULL.yaw_accel_rad_s2: accel[4], HULL.rudder_angle_rad: self.delta,
-            HULL.east_m: x + set_e, HULL.north_m: y + set_n,
-            HULL.velocity_east_m_s: U * cp - v * sp + ce,
-            HULL.velocity_north_m_s: U * sp + v * cp + cn,
-        }
-
     def initial_outputs(self) -> dict[str, float]:
-        return self._outputs(0.0, (0.0,) * 5, (0.0, 0.0, 0.0))
-
-    def _steer(self, dt_s: float, inputs: Mapping[str, float]) -> None:
-        """Move the rudder toward its command at its rate limit (held over the step)."""
-        command = inputs[CONTROL.rudder_angle_rad]
-        if command == command:          # NaN: no command, the rudder stays where it is
-            self.delta = rudder_angle_after(self.delta, command, dt_s, self._rudder)
+        out = np.empty(len(self.output_signals))
+        hull_kernel.write_outputs(out, self.y, 0.0, (0.0,) * 5, 0.0, 0.0, 0.0, self.delta,
+                                  self._args)
+        return dict(zip(self.output_signals, out.tolist()))
 
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
         """Advance from ``t_s`` to ``t_s + dt_s`` [s] with the foils' step n-1 outputs held."""
-        self._t_hold = t_s
-        if self._rudder is not None:
-            self._steer(dt_s, inputs)
-        if self._plane is not None and self.y[8] != self.excitation.yaw_rad:
+        self._inputs[:] = self._pick(inputs)
+        if self._fade is not None:
+            self._fade_step(t_s, dt_s)
+        else:
+            # on the excitation's heading (a straight course) without the kernel's call
+            if self._plane is not None and self.y[8] != self.excitation.yaw_rad and \
+                    not hull_kernel.whole_step_ready(self._args):
+                self._turn_excitation()
+            hull_kernel.whole_step(t_s, dt_s, self._inputs, self._out, self._args)
+        return dict(zip(self.output_signals, self._out.tolist()))
+
+    def _fade_step(self, t_s: float, dt_s: float) -> None:
+        """A step while the sea crossfades: whole_step's kernels around the two seas' terms
+        (the old sea's phasors and the blended lateral flow), the step that ends the fade
+        included (its flow is still the blend's)."""
+        hk = hull_kernel
+        hk.steer(dt_s, self._inputs, self._args)
+        if self._plane is not None and not hk.whole_step_ready(self._args):
             self._turn_excitation()
-        h = dt_s / self.substeps
-        y = self.y
-        t1 = t_s + dt_s
-        sea = self.sea
-        if self._rests():
-            # one kernel call, without ``_Held``
-            y, d, f1, raw, res, clamped = hull_kernel.rest_step(
-                *self._hold_args(inputs), sea.kernel_sea, sea.kernel_components, h,
-                self.substeps, t1)
-            self.strip.clamped_count += clamped
-            self.y = list(y)
-            self._accel = (d[3], d[5])
-            return self._outputs(t1, (d[1], d[3], d[5], d[7], d[9]), (res, raw, f1))
-        held = self._hold(inputs)
-        if self._plane_at_rest(held):
-            y, d, f1 = hull_kernel.advance(
-                held.packed, sea.kernel_sea, sea.kernel_components, self._phasor_rows,
-                held.strut_array, tuple(y), t_s, h, self.substeps, t1)
-            y = list(y)
+        args, y = self._args, tuple(self.y.tolist())
+        held, n = hk.hold_step(t_s, self._inputs, args)
+        old_sea, old_excitation, t0, duration = self._fade
+        plane = self._plane is not None
+        drift, flow = (0.0, 0.0), None
+        if plane:
+            drift = hk.held_drift(t_s, args)
+            flow = self._fade_flow(t_s)
+        fade = None
+        if t_s >= t0 + duration:
+            self._fade = None
         else:
-            y, d, f1 = self._advance_plane(held, t_s, h, t1)
-        self.y = y
-        self._accel = (d[3], d[5])
-        U = y[1]
-        res = hold_kernel.calm_water_resistance(self._hold_consts, self._wave, U) + held.raw
-        return self._outputs(t1, (d[1], d[3], d[5], d[7], d[9]), (res, held.raw, f1))
-
-    def _advance_plane(self, held: _Held, t_s: float, h: float, t1: float) -> tuple:
-        """The step in core/plane_kernel.py: (y, dy/dt at t1, surge force at t1)."""
-        # the hold kernel's P3, P5, P1 and the lateral P2, P6 in one buffer
-        phasors = self._phasor_out if held.phasors[3] is not None else self._phasor_rows
-        seas = (self.sea.kernel_sea, self.sea.kernel_components, phasors)
-        step, flow = self._plane_step(held)
-        if held.fade is not None:
-            t0, duration, old_sea, old_phasors = held.fade
-            seas += self._kernel_sea(old_sea, old_phasors)
-            step[plane_kernel.FADE:] = (1.0, t0, duration)
+            fade = (t0, duration, old_sea, self._phasors(old_excitation, y[1]))
+        forced = plane and (self.delta != 0.0 or drift[0] != 0.0 or flow is not None
+                            or self._windage is not None)
+        sea, h, t1 = self.sea, dt_s / self.substeps, t_s + dt_s
+        struts = self._strut_buf[:n]
+        lateral = self.excitation.lateral
+        if fade is None and self._windage is None and (
+                not plane or (not forced and not lateral and y[7] == 0.0 and y[9] == 0.0)):
+            y1, d, f1 = hk.advance(held, sea.kernel_sea, sea.kernel_components,
+                                   self._phasor_rows, struts, y, t_s, h, self.substeps, t1)
         else:
-            seas += seas
-        y, d, f1 = plane_kernel.advance(
-            held.packed, seas, held.strut_array, self._man, self._surf, *self._cross_tables,
-            step, flow, tuple(self.y), t_s, h, self.substeps, t1)
-        return list(y), d, f1
+            phasors = self._phasor_out if lateral else self._phasor_rows
+            seas = (sea.kernel_sea, sea.kernel_components, phasors)
+            step = np.zeros(plane_kernel.N_STEP)
+            hk.fill_plane_step(step, self.delta, drift[0], drift[1], forced, flow is not None,
+                               args)
+            if fade is not None:
+                seas += self._kernel_sea(old_sea, fade[3])
+                step[plane_kernel.FADE:] = (1.0, t0, duration)
+            else:
+                seas += seas
+            flow = self._no_flow if flow is None else np.asarray(flow, float)
+            y1, d, f1 = plane_kernel.advance(held, seas, struts, self._man, self._surf,
+                                             *self._cross_tables, step, flow, y, t_s, h,
+                                             self.substeps, t1)
+        hk.finish(t1, y1, d, f1, held, args, self._out)
 
-    def _rests(self) -> bool:
-        """``_plane_at_rest`` decided before the hold: no crossfade or wind, and no
-        manoeuvring model or one with nothing forcing it (rudder, mean drift, lateral wave
-        force or flow) and no sway or yaw rate."""
-        if self._fade is not None or self._windage is not None:
-            return False
-        if self._plane is None:
-            return True
-        y, exc = self.y, self.excitation
-        if self.delta != 0.0 or y[7] != 0.0 or y[9] != 0.0 or exc.lateral:
-            return False
-        if self._drift[0] != 0.0 and self._held_drift()[0] != 0.0:
-            return False
-        # waves along (or against) the heading: no lateral flow at the surfaces
-        return y[8] == exc.yaw_rad or self.sea.along(y[8])
-
-    def _plane_at_rest(self, held: _Held) -> bool:
-        """Whether the horizontal plane stays at rest over the step and the sea holds, so that
-        the compiled kernel (core/hull_kernel.py) integrates the step: no manoeuvring model or
-        nothing forcing it (rudder, drift, lateral wave force or flow), no sway or yaw rate, no
-        wind, no crossfade."""
-        if held.fade is not None or self._windage is not None:
-            return False
-        return held.plane is None or (not held.forced and held.phasors[3] is None
-                                      and self.y[7] == 0.0 and self.y[9] == 0.0)
+    def _fade_flow(self, t_s: float) -> tuple[tuple[float, float], ...]:
+        """The lateral orbital velocity (+ port) and its rate at the struts and the rudder at
+        ``t_s``, each sea's at the surfaces' own positions blended by the crossfade's
+        weight."""
+        x, U, _, _, _, _, y, v, psi, _ = self.y.tolist()
+        c, s = math.cos(psi), math.sin(psi)
+        vx, vy, across = U * c - v * s, U * s + v * c, psi + 0.5 * math.pi
+        old, _, t0, duration = self._fade
+        w = crossfade_weight(t_s, t0, duration)
+        seas = ((self.sea, w), (old, 1.0 - w))
+        flow = []
+        for xs, depth in self.maneuvering.surfaces:
+            px, py = x + xs * c, y + xs * s
+            v0 = dv = 0.0
+            for sea, w in seas:
+                u_lat, _, du_lat, _, _ = sea.kinematics(px, -depth, t_s, vx, py, vy, across)
+                v0, dv = v0 + w * u_lat, dv + w * du_lat
+            flow.append((v0, dv))
+        return tuple(flow)

@@ -1,10 +1,15 @@
 """Compiled RK4 substeps of the hull stepper (core/hull.py): surge, heave and pitch (eq. 3.2-3.3,
 3.52-3.57) with the course held, in one call per macro step.
 
-``HullStepper.step`` uses ``advance`` whenever the horizontal plane stays at rest over the step
-(no manoeuvring model, or one with nothing forcing it: no rudder angle, drift, lateral wave
-force or flow, wind, sway or yaw rate) and the sea is not crossfading; otherwise
-core/plane_kernel.py integrates it, with this file's vertical plane, struts and sea forces.
+``whole_step`` is the hull stepper's whole macro step (core/stepper.py's contract): the
+rudder, the hold (``hold_step``: core/hold_kernel.py and the added resistance's mode), the
+horizontal plane's terms, the RK4 substeps and the outputs. It integrates with ``advance``
+whenever the horizontal plane stays at rest over the step (no manoeuvring model, or one with
+nothing forcing it: no rudder angle, drift, lateral wave force or flow, wind, sway or yaw
+rate); otherwise core/plane_kernel.py integrates it, with this file's vertical plane, struts
+and sea forces. A crossfading sea steps in Python (``HullStepper._fade_step``) with the same
+functions around its two seas' terms, and a turn's excitation rebuild is Python's too
+(``whole_step_ready``).
 
 Numba compiles without fastmath (no reassociation, no fused multiply-add) and calls the same
 libm sin and cos, so the doubles are CPython's and numpy's: the wave phase's complex exponential
@@ -15,6 +20,20 @@ summation (``pairwise_sum``). Cached on disk (core/jit_kernel.py).
 Packed arguments: ``held`` (``packed_hold``), the sea's ``kernel_components``
 (core/waves.py), the phasors of the step (rows P3, P5, P1) and the free struts as an (n, 9)
 array.
+
+``whole_step``'s ``args`` (``HullStepper._pack_args``; indices ``Y`` ... ``SPECTRUM``): the
+state, float64 arrays updated in place, ``y`` (x, U, eta3, eta3', eta5, eta5', y, v, psi, r),
+``accel`` (the heave and pitch accelerations at the step start), ``previous``
+(``force_slope``'s), ``status`` (``DELTA``, ``CLAMPED``), the sea table's low-pass state
+(``mean_speed``) and ``ground`` (``SET_T0`` ... ``CURRENT_N``); then the constants: ``k``
+(``K_SUBSTEPS`` ... ``K_WIND_N``), hold_kernel's tables (consts, rows, theodorsen, levers,
+wave) and the excitation's (diff, comp, edge), ``SeaState.kernel_sea`` and
+``kernel_components``, the phasor buffer (5, n) and its rows P3, P5, P1, the struts' buffer,
+the surge's (mass, free), the added-resistance table's (speeds, values) rows, plane_kernel's
+``man``, ``surf`` and (``xs``, ``segs``, ``cum``), the lifting surfaces' (x, depth), the
+lateral flow's buffer and a zero one, plane_kernel's ``step`` buffer, and the sea as
+``kernel_regular``, ``kernel_irregular`` and ``kernel_spectrum``. Every hull gives the same
+numba types (placeholders where a part is absent).
 """
 from __future__ import annotations
 
@@ -25,7 +44,7 @@ import numpy as np
 from wavefoil_twin.core import hold_kernel
 from wavefoil_twin.core.jit_kernel import kernel
 
-# held: the indices of the packed step constants (HullStepper._kernel_held)
+# held: the indices of the packed step constants (packed_hold)
 MINV, C, B, FZ, MY, FX, RAW, C_RES, T0, SLOPE, YAW_CS, SURGE_MASS, SURGE_FREE = (
     0, 4, 8, 12, 13, 14, 15, 16, 17, 18, 21, 24, 25)
 N_HELD = 26
@@ -267,18 +286,229 @@ def packed_hold(tables, per_excitation, y, accel, values, joosen, use_table, raw
     return held, n, clamped
 
 
-@kernel
-def rest_step(tables, per_excitation, y, accel, values, joosen, use_table, raw_table, phasors,
-              struts, previous, t_s, surge, sea, comps, h, nsub, t1):
-    """A whole step with the horizontal plane at rest: the hold (``packed_hold``), the RK4
-    substeps (``advance``) and the calm-water resistance at the step's end.
+# -- the whole step (core/stepper.py's contract) -------------------------------------------------
+# whole_step's ``args`` (HullStepper._pack_args), the state arrays first:
+(Y, ACCEL, PREVIOUS, STATUS, MEAN_SPEED, GROUND, K, TABLES, EXCITATION, SEA, COMPS, PHASORS,
+ PHASOR_ROWS, STRUTS, SURGE, TABLE, MAN, SURF, CROSS, SURFACES, FLOW, NO_FLOW, STEP, REGULAR,
+ IRREGULAR, SPECTRUM) = range(26)
+# status: the rudder angle [rad] and how many steps' omega_e the strip theory table clamped
+DELTA, CLAMPED = range(2)
+N_STATUS = 2
+# ground: the current's set (t0 [s], east, north [m] at t0) and the current (east, north) [m/s]
+SET_T0, SET_E, SET_N, CURRENT_E, CURRENT_N = range(5)
+N_GROUND = 5
+# k: the step's constants; the rudder's input index and limits, the added resistance's mode
+# (Joosen's factor, or the sea's table: its low-pass time constant and |cos(mu)|), the peak's
+# (k_x, s omega), the horizontal plane (manoeuvring model, lateral phasors, the excitation's
+# yaw, the mean drift force and moment) and the wind
+(K_SUBSTEPS, K_RUDDER, K_RUDDER_INDEX, K_MAX_ANGLE, K_MAX_RATE, K_JOOSEN, K_USE_TABLE,
+ K_TABLE_TAU, K_TABLE_COS, K_PEAK_KX, K_PEAK_SOM, K_PLANE, K_LATERAL, K_YAW, K_DRIFT_Y,
+ K_DRIFT_N, K_WIND, K_WIND_E, K_WIND_N) = range(19)
+N_K = 19
+# the excitation is rebuilt (Python strip theory, HullStepper._turn_excitation) once the yaw
+# has left the heading it was built on by more than this (core/hull.py's module docstring)
+EXCITATION_YAW_STEP_RAD = math.radians(1.0)
 
-    Returns (y, dy/dt at t1, surge force at t1 [N], R_AW [N], R [N], clamped).
-    """
-    held, n, clamped = packed_hold(tables, per_excitation, y, accel, values, joosen,
-                                   use_table, raw_table, phasors, struts, previous, t_s, surge)
-    y1, d, f1 = advance(held, sea, comps, phasors, struts[:n], y, t_s, h, nsub, t1)
+
+@kernel
+def mean_speed(state, tau_s, speed, t):
+    """The speed [m/s] low-passed to ``t`` [s] with time constant ``tau_s`` [s] (first order,
+    exact for ``speed`` held since the last call; added_resistance.MeanSpeedAddedResistance).
+    ``state`` = (started, t, mean speed), updated here; the first call starts at ``speed``."""
+    if state[0] == 0.0:
+        u = speed
+    else:
+        t0, u = state[1], state[2]
+        if t > t0:
+            u += (speed - u) * -math.expm1(-(t - t0) / tau_s)
+    state[0], state[1], state[2] = 1.0, t, u
+    return u
+
+
+@kernel
+def table_value(table, x):
+    """Linear interpolation in ``table`` = (xs, ys) rows at ``x``, the end values held outside
+    (theodorsen.interp1's arithmetic; added_resistance.SpectralAddedResistance)."""
+    xs, ys = table[0], table[1]
+    n = xs.shape[0]
+    if x <= xs[0]:
+        return ys[0]
+    if x >= xs[n - 1]:
+        return ys[n - 1]
+    i = min(hold_kernel.bisect_right(xs, n, x) - 1, n - 2)     # NaN: the last interval
+    w = (x - xs[i]) / (xs[i + 1] - xs[i])
+    return ys[i] + w * (ys[i + 1] - ys[i])
+
+
+@kernel
+def _state_tuple(y):
+    return (y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7], y[8], y[9])
+
+
+@kernel
+def whole_step_ready(args):
+    """Whether the next step needs no excitation rebuilt: no manoeuvring model, or the yaw
+    within ``EXCITATION_YAW_STEP_RAD`` of the heading the excitation was built on. False:
+    HullStepper.step (Python) rebuilds it and the args change (compiled_step again)."""
+    y, k = args[Y], args[K]
+    if k[K_PLANE] == 0.0 or y[8] == k[K_YAW]:
+        return True
+    return abs(y[8] - k[K_YAW]) <= EXCITATION_YAW_STEP_RAD
+
+
+@kernel
+def steer(dt_s, inputs, args):
+    """Move the rudder toward its command (``inputs``) at its rate limit over ``dt_s`` [s]; a
+    NaN command (none) leaves it where it is (HullStepper._steer)."""
+    k, status = args[K], args[STATUS]
+    if k[K_RUDDER] != 0.0:
+        command = inputs[int(k[K_RUDDER_INDEX])]
+        if command == command:
+            status[DELTA] = plane_kernel.rudder_angle(status[DELTA], command, dt_s,
+                                                      k[K_MAX_ANGLE], k[K_MAX_RATE])
+
+
+@kernel
+def hold_step(t_s, inputs, args):
+    """The step's hold (``packed_hold``) at the state in ``args`` with the foils' ``inputs``:
+    (held, number of free struts); the added resistance the sea's table at the low-passed
+    speed (ramped, along the course) when the mode says so, else Joosen's; a clamped omega_e
+    counted in the status."""
+    y, mean, k, tables = args[Y], args[MEAN_SPEED], args[K], args[TABLES]
+    use_table = k[K_USE_TABLE] != 0.0
+    raw_table = 0.0
+    if use_table:
+        u = mean_speed(mean, k[K_TABLE_TAU], y[1], t_s)
+        raw_table = (table_value(args[TABLE], u)
+                     * ramp(t_s, args[SEA][0]) ** tables[0][hold_kernel.TWO] * k[K_TABLE_COS])
+    held, n, clamped = packed_hold(tables, args[EXCITATION], _state_tuple(y),
+                                   (args[ACCEL][0], args[ACCEL][1]), inputs, k[K_JOOSEN],
+                                   use_table, raw_table, args[PHASOR_ROWS], args[STRUTS],
+                                   args[PREVIOUS], t_s, args[SURGE])
+    if clamped:
+        args[STATUS][CLAMPED] += 1.0
+    return held, n
+
+
+@kernel
+def held_drift(t_s, args):
+    """The mean drift force and moment [N, N m] at ``t_s``: steady-state means, grown with the
+    square of the sea's starting ramp (as the added resistance); (0, 0) without a drift."""
+    k = args[K]
+    if k[K_DRIFT_Y] == 0.0 and k[K_DRIFT_N] == 0.0:
+        return 0.0, 0.0
+    r2 = ramp(t_s, args[SEA][0]) ** args[TABLES][0][hold_kernel.TWO]
+    return k[K_DRIFT_Y] * r2, k[K_DRIFT_N] * r2
+
+
+@kernel
+def surface_flow(t_s, args):
+    """The lateral orbital velocity (+ port) and its rate at the struts and the rudder at the
+    step start into ``args[FLOW]``, the keels and the rudder each at their own position; False
+    (nothing written) where the waves run along the heading or against it."""
+    y, sea = args[Y], args[IRREGULAR]
+    psi = y[8]
+    if sea[1] != 0.0 and math.sin(sea[4] - psi) == 0.0:     # SeaState.along
+        return False
+    if args[SEA][1] != 0.0:
+        plane_kernel.regular_surface_flow(args[REGULAR], args[SURFACES], y[0], y[6], psi, y[1],
+                                          y[7], t_s, args[FLOW])
+    else:
+        sea_kernel.surface_flow(sea, args[COMPS], args[SPECTRUM], ramp(t_s, args[SEA][0]),
+                                args[SURFACES], y[0], y[6], psi, y[1], y[7], t_s, args[FLOW])
+    return True
+
+
+@kernel
+def fill_plane_step(step, delta, drift_y, drift_n, forced, has_flow, args):
+    """plane_kernel's ``step`` of a step without a crossfade (FADE 0)."""
+    k, ground = args[K], args[GROUND]
+    step[plane_kernel.DELTA] = delta
+    step[plane_kernel.DRIFT_Y], step[plane_kernel.DRIFT_N] = drift_y, drift_n
+    step[plane_kernel.FORCED] = 1.0 if forced else 0.0
+    step[plane_kernel.HAS_FLOW] = 1.0 if has_flow else 0.0
+    step[plane_kernel.WIND_E], step[plane_kernel.WIND_N] = k[K_WIND_E], k[K_WIND_N]
+    step[plane_kernel.CURRENT_E] = ground[CURRENT_E]
+    step[plane_kernel.CURRENT_N] = ground[CURRENT_N]
+    step[plane_kernel.FADE] = step[plane_kernel.FADE_T0] = step[plane_kernel.FADE_S] = 0.0
+
+
+@kernel
+def write_outputs(outputs, y, t1, accel, res, raw, f1, delta, args):
+    """The hull's outputs (HullStepper.output_signals order) at ``t1`` [s] of the state ``y``:
+    ``accel`` the (surge, heave, pitch, sway, yaw) accelerations, R, R_AW and the surge force
+    [N], the rudder angle [rad]; the position over ground adds the current's set, the
+    encounter frequency is the peak's on the sea's mean direction."""
+    k, ground = args[K], args[GROUND]
+    x, U, h, hd, q, qd, yy, v, psi, r = _state_tuple(y)
+    cp, sp = math.cos(psi), math.sin(psi)
+    t0, ce, cn = ground[SET_T0], ground[CURRENT_E], ground[CURRENT_N]
+    set_e, set_n = ground[SET_E] + ce * (t1 - t0), ground[SET_N] + cn * (t1 - t0)
+    values = (x, U, accel[0], h, hd, accel[1], q, qd, accel[2],
+              abs(k[K_PEAK_KX] * U - k[K_PEAK_SOM]), res, raw, f1, yy, psi, v, accel[3], r,
+              accel[4], delta, x + set_e, yy + set_n, U * cp - v * sp + ce, U * sp + v * cp + cn)
+    for i in range(24):
+        outputs[i] = values[i]
+
+
+@kernel
+def finish(t1, y1, d, f1, held, args, outputs):
+    """The step's end: the state ``y1`` and the heave and pitch accelerations of ``d`` (dy/dt
+    at ``t1``) into the state arrays, the calm-water resistance, the outputs."""
+    y, accel = args[Y], args[ACCEL]
+    for i in range(10):
+        y[i] = y1[i]
+    accel[0], accel[1] = d[3], d[5]
+    tables = args[TABLES]
     raw = held[RAW]
     res = hold_kernel.calm_water_resistance(tables[0], tables[4], y1[1]) + raw
-    return y1, d, f1, raw, res, clamped
+    write_outputs(outputs, y, t1, (d[1], d[3], d[5], d[7], d[9]), res, raw, f1,
+                  args[STATUS][DELTA], args)
 
+
+@kernel
+def whole_step(t_s, dt_s, inputs, outputs, args):
+    """One macro step of the hull from ``t_s`` to ``t_s + dt_s`` [s] with the foils' (and the
+    rudder command's) ``inputs`` held, outputs into ``outputs`` (core/stepper.py): the rudder,
+    the hold, the horizontal plane's terms, the RK4 substeps (``advance``, or
+    plane_kernel.advance while the plane moves or is forced, or the wind blows) and the
+    outputs. Needs ``whole_step_ready`` and no crossfade (HullStepper.compiled_step)."""
+    steer(dt_s, inputs, args)
+    held, n = hold_step(t_s, inputs, args)
+    y, k = args[Y], args[K]
+    delta = args[STATUS][DELTA]
+    plane, lateral, wind = k[K_PLANE] != 0.0, k[K_LATERAL] != 0.0, k[K_WIND] != 0.0
+    drift_y, drift_n = 0.0, 0.0
+    has_flow = forced = False
+    if plane:
+        drift_y, drift_n = held_drift(t_s, args)
+        # waves along (or against) the heading the excitation was built on: no lateral flow
+        if lateral or y[8] != k[K_YAW]:
+            has_flow = surface_flow(t_s, args)
+        # what forces the horizontal plane besides its own motion and the first-order sway
+        # force (checked in every RK4 stage)
+        forced = delta != 0.0 or drift_y != 0.0 or has_flow or wind
+    nsub = int(k[K_SUBSTEPS])
+    h = dt_s / nsub
+    t1 = t_s + dt_s
+    yt = _state_tuple(y)
+    struts = args[STRUTS][:n]
+    sea, comps = args[SEA], args[COMPS]
+    if not wind and (not plane or (not forced and not lateral and y[7] == 0.0
+                                   and y[9] == 0.0)):
+        y1, d, f1 = advance(held, sea, comps, args[PHASOR_ROWS], struts, yt, t_s, h, nsub, t1)
+    else:
+        step = args[STEP]
+        fill_plane_step(step, delta, drift_y, drift_n, forced, has_flow, args)
+        phasors = args[PHASORS] if lateral else args[PHASOR_ROWS]
+        man, surf, cross = args[MAN], args[SURF], args[CROSS]
+        y1, d, f1 = plane_kernel.advance(
+            held, (sea, comps, phasors, sea, comps, phasors), struts, man, surf, cross[0],
+            cross[1], cross[2], step, args[FLOW] if has_flow else args[NO_FLOW], yt, t_s, h,
+            nsub, t1)
+    finish(t1, y1, d, f1, held, args, outputs)
+
+
+# the horizontal plane's and the irregular sea's kernels call this file's functions: imported
+# once those exist
+from wavefoil_twin.core import plane_kernel, sea_kernel  # noqa: E402

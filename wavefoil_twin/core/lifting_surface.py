@@ -190,12 +190,8 @@ def rudder_angle_after(delta_rad: float, command_rad: float, dt_s: float,
     The command is clipped to +-max_angle and the angle moves toward it at most
     max_rate dt_s; a non-finite command (NaN: no command) holds the angle.
     """
-    if not math.isfinite(command_rad):
-        return delta_rad
-    limit = rudder.max_angle_rad
-    target = min(max(command_rad, -limit), limit)
-    step = rudder.max_rate_rad_s * dt_s
-    return delta_rad + min(max(target - delta_rad, -step), step)
+    return plane_kernel.rudder_angle(float(delta_rad), float(command_rad), float(dt_s),
+                                     rudder.max_angle_rad, rudder.max_rate_rad_s)
 
 
 class SurfaceConstants(NamedTuple):

@@ -4,13 +4,13 @@ heave and pitch (eq. 3.2-3.3, 3.52-3.57) with sway and yaw under the manoeuvring
 seas, their mean drift, the lateral orbital flow at the lifting surfaces, and the wind
 (core/windage.py).
 
-``HullStepper.step`` calls ``advance`` whenever the horizontal plane moves or is forced, or the
-sea crossfades, or the wind blows (core/hull_kernel.py integrates the steps with the plane at
-rest). The loads are core/maneuvering.py's and core/lifting_surface.py's formulas, which call
-these functions too; the vertical plane and the sea's heave, pitch and surge forces are
-core/hull_kernel.py's.
+``hull_kernel.whole_step`` calls ``advance`` whenever the horizontal plane moves or is forced,
+or the wind blows, and ``HullStepper._fade_step`` while the sea crossfades (core/hull_kernel.py
+integrates the steps with the plane at rest). The loads are core/maneuvering.py's and
+core/lifting_surface.py's formulas (the rudder's rate limit too), which call these functions;
+the vertical plane and the sea's heave, pitch and surge forces are core/hull_kernel.py's.
 
-Packed arguments (``HullStepper._plane_tables`` and ``_plane_step``):
+Packed arguments (``HullStepper._plane_tables`` and ``hull_kernel.fill_plane_step``):
 
 - ``man``: the vessel's constants, indices ``MASS`` ... ``WIND_CENTRE`` below.
 - ``surf``: one row per lifting surface, the struts then the rudder: x from the LCG, rho A / 2,
@@ -46,6 +46,18 @@ N_MAN = 17
  FADE_S) = range(12)
 N_STEP = 12
 HALF_PI = 0.5 * math.pi
+
+
+@kernel
+def rudder_angle(delta, command, dt, max_angle, max_rate):
+    """The rudder angle [rad] after ``dt`` [s] from ``delta`` toward ``command``, clipped to
+    +-``max_angle`` [rad], at most ``max_rate`` [rad/s]; a non-finite command holds the angle
+    (lifting_surface.rudder_angle_after)."""
+    if not math.isfinite(command):
+        return delta
+    target = min(max(command, -max_angle), max_angle)
+    step = max_rate * dt
+    return delta + min(max(target - delta, -step), step)
 
 
 @kernel
@@ -155,7 +167,7 @@ def wind_loads(man, step, U, v, cp, sp):
 def regular_surface_flow(sea, surfaces, x, y, psi, U, v, t, flow):
     """The lateral orbital velocity (+ port) and its rate [m/s, m/s^2] of a regular sea
     (``sea``: SeaState.kernel_regular) at each lifting surface, ``surfaces`` rows (x from the
-    LCG, depth) [m], into ``flow`` (HullStepper._surface_flow outside a crossfade)."""
+    LCG, depth) [m], into ``flow`` (hull_kernel.surface_flow)."""
     c, s = math.cos(psi), math.sin(psi)
     vx, vy, across = U * c - v * s, U * s + v * c, psi + 0.5 * math.pi
     r = hk.ramp(t, sea[0])
@@ -163,7 +175,7 @@ def regular_surface_flow(sea, surfaces, x, y, psi, U, v, t, flow):
         xs, depth = surfaces[i, 0], surfaces[i, 1]
         u_lat, _, du_lat, _, _ = regular_kinematics(sea, r, x + xs * c, -depth, t, vx,
                                                     y + xs * s, vy, across, 0.0)
-        # the crossfade's sum 0 + w u with w = 1 (HullStepper._surface_flow): the same
+        # the crossfade's sum 0 + w u with w = 1 (HullStepper._fade_flow): the same
         # doubles, -0.0 included
         flow[i, 0], flow[i, 1] = 0.0 + 1.0 * u_lat, 0.0 + 1.0 * du_lat
 
