@@ -5,10 +5,12 @@ import dataclasses
 import math
 import re
 
+import numba
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from wavefoil_twin.core import pto_kernel
 from wavefoil_twin.core.pto import (
     PtoParams,
     PtoStepper,
@@ -314,6 +316,42 @@ def test_deterministic_bit_identical():
         return [[v.hex() for v in o.values()] for o in outs]
 
     assert one_run() == one_run()
+
+
+@pytest.mark.parametrize('inductance_h', [0.0, 2e-3])
+def test_the_kernel_through_compiled_step_is_the_step(inductance_h):
+    """pto_kernel.whole_step called with compiled_step's args gives step()'s outputs bit for
+    bit, the locked foil's held outputs and the substep count included; the fwd and aft PTO
+    give args of one numba type."""
+    params = PtoParams(inductance_h=inductance_h)
+    stepper, twin = PtoStepper('fwd', params), PtoStepper('fwd', params)
+    kind, args = twin.compiled_step()
+    assert kind == 'pto'
+    x, y = np.zeros(4), np.zeros(21)
+    substeps = []
+    for n in range(90):
+        t = n * 0.01
+        inputs = heave_inputs('fwd', t, 0.05 if 10 <= n < 60 else 0.0, 5.0)   # locked, free
+        inputs[CMD] = NAN if n < 30 or n >= 80 else 150.0
+        out = stepper.step(t, 0.01, inputs)
+        x[:] = [inputs[k] for k in stepper.input_signals]
+        pto_kernel.whole_step(t, 0.01, x, y, args)
+        assert y.tobytes() == np.array(list(out.values())).tobytes(), n
+        assert twin.substeps_used == stepper.substeps_used
+        substeps.append(stepper.substeps_used)
+    # at rest without current, no substeps; an inductive circuit's currents decay, never to 0
+    assert substeps[5] == 0 and min(substeps[10:60]) >= 4
+    assert (substeps[85] == 0) == (inductance_h == 0.0)
+    aft = PtoStepper('aft', PtoParams(inductance_h=0.0), substeps=9).compiled_step()[1]
+    assert numba.typeof(aft) == numba.typeof(args)
+
+
+@pytest.mark.parametrize('dt_s', [0.0, -0.01, math.inf, NAN])
+def test_a_bad_step_raises_config_error(dt_s):
+    inputs = heave_inputs('fwd', 0.0, 0.05, 5.0)
+    inputs[CMD] = NAN
+    with pytest.raises(TwinConfigError, match=r'pto\.fwd: dt_s must be finite and > 0'):
+        PtoStepper('fwd', DEFAULT).step(0.0, dt_s, inputs)
 
 
 @pytest.mark.parametrize('bad_key', ['foil.aft.relative_heave_m',

@@ -31,31 +31,30 @@ damping command is rate limited, so no force jumps into the foils' integration.
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass
 
+import numpy as np
+
+from wavefoil_twin.core import control_kernel as ck
+from wavefoil_twin.core.control_kernel import MAX_RUDDER_RAD, MODES
 from wavefoil_twin.core.signals import CONTROL, HELM, HULL
 from wavefoil_twin.errors import TwinConfigError, is_number
 
-MODES = ('propulsion', 'recovery', 'hybrid')
-MAX_RUDDER_RAD = 0.5 * math.pi     # what a command may ask; the rudder's own limit clips it
 __all__ = ['MODES', 'ControlParams', 'ControlStepper', 'mode_code', 'mode_name',
            'validate_command']
 
-
-# the signal names and mode codes the step uses, looked up once
+# the signal names the step uses, looked up once
+_SPEED = HULL.surge_speed_m_s
 _MODE, _LOCK, _DAMPING, _SETPOINT, _RUDDER = (CONTROL.mode, CONTROL.heave_lock,
                                               CONTROL.pto_damping_n_s_m,
                                               CONTROL.speed_setpoint_m_s,
                                               CONTROL.rudder_angle_rad)
-_SPEED = HULL.surge_speed_m_s
 
 
 def mode_code(mode: str) -> float:
     """The float the ``control.mode`` signal carries for ``mode``: its index in MODES."""
     return float(MODES.index(mode))
-
-
-_MODE_CODES = {mode: mode_code(mode) for mode in MODES}
 
 
 def mode_name(code: float) -> str:
@@ -121,38 +120,91 @@ def validate_command(*, mode: str | None = None, pto_damping_n_s_m: float | None
             f'rudder angle command must be in [-90, 90] deg, got {rudder_angle_rad!r} rad')
 
 
+def _none_as_nan(value: float | None) -> float:
+    """A command for the state array: NaN for no command."""
+    return math.nan if value is None else float(value)
+
+
+def _nan_as_none(value: float) -> float | None:
+    """A command from the state array: None for no command."""
+    return None if value != value else float(value)
+
+
 class ControlStepper:
-    """Mode logic, heave-lock ramp and the speed-hold PI loop."""
+    """Mode logic, heave-lock ramp and the speed-hold PI loop.
+
+    The step is the compiled core/control_kernel.whole_step over the state array; ``command``
+    writes it between steps. The commanded mode, damping command, speed setpoint and rudder
+    angle, the heave lock and the damping read it.
+    """
 
     name = 'control'
-    input_signals = (HULL.surge_speed_m_s,)
-    output_signals = (CONTROL.mode, CONTROL.heave_lock, CONTROL.pto_damping_n_s_m,
-                      CONTROL.speed_setpoint_m_s, CONTROL.rudder_angle_rad)
+    input_signals = (_SPEED,)
+    output_signals = (_MODE, _LOCK, _DAMPING, _SETPOINT, _RUDDER)
     # NaN when absent: no damping command outside hybrid mode, no setpoint without a speed hold
     optional_signals = (CONTROL.pto_damping_n_s_m, CONTROL.speed_setpoint_m_s)
 
     def __init__(self, params: ControlParams):
         self.p = params
-        self.mode = params.mode
-        self.damping_command = params.pto_damping_n_s_m
-        self.speed_setpoint = params.speed_setpoint_m_s
-        self.rudder = params.rudder_angle_rad
-        self._helm_speed: float | None = None       # the helm's speed setpoint in force
-        self._helm_rudder: float | None = None      # the helm's rudder command in force
         if params.follow_helm:
             self.input_signals = ControlStepper.input_signals + (HELM.rudder_angle_rad,
                                                                   HELM.speed_setpoint_m_s)
-        self.lock = 1.0 if params.mode == 'propulsion' else 0.0
-        self.damping = self._initial_damping()
-        self._integral = 0.0
-        self._speed: float | None = None            # filtered speed; None: take the next one
+        self._pick_inputs = operator.itemgetter(*self.input_signals)
+        # control_kernel's layout; the speed filter takes the first speed (SPEED_STARTED 0)
+        s = self._state = np.zeros(ck.STATE_SIZE)
+        s[ck.MODE] = mode_code(params.mode)
+        s[ck.LOCK] = 1.0 if params.mode == 'propulsion' else 0.0
+        s[ck.DAMPING_COMMAND] = _none_as_nan(params.pto_damping_n_s_m)
+        s[ck.SETPOINT] = _none_as_nan(params.speed_setpoint_m_s)
+        s[ck.HELM_SPEED] = s[ck.HELM_RUDDER] = math.nan
+        s[ck.RUDDER] = params.rudder_angle_rad
+        s[ck.DAMPING] = (params.pto_damping_n_s_m if params.pto_damping_n_s_m is not None
+                         else 0.5 * (params.min_damping_n_s_m + params.max_damping_n_s_m))
+        constants = tuple(float(getattr(params, key)) for key in ck.CONSTANTS)
+        self._args = (s, constants)
+        self._inputs = np.zeros(len(self.input_signals))
+        self._outputs = np.zeros(len(self.output_signals))
         self.mode_timeline: list[tuple[float, str]] = [(0.0, self.mode)]
-        self._t = 0.0
 
-    def _initial_damping(self) -> float:
-        if self.damping_command is not None:
-            return self.damping_command
-        return 0.5 * (self.p.min_damping_n_s_m + self.p.max_damping_n_s_m)
+    @property
+    def mode(self) -> str:
+        """The commanded mode (a helm's speed hold runs in hybrid mode whatever it is)."""
+        return MODES[int(self._state[ck.MODE])]
+
+    @property
+    def damping_command(self) -> float | None:
+        """The hybrid-mode damping command [N s/m]; None: none."""
+        return _nan_as_none(self._state[ck.DAMPING_COMMAND])
+
+    @property
+    def speed_setpoint(self) -> float | None:
+        """The commanded speed to hold [m/s]; None: none."""
+        return _nan_as_none(self._state[ck.SETPOINT])
+
+    @property
+    def rudder(self) -> float:
+        """The commanded rudder angle [rad] (a helm's command overrides it while it steers)."""
+        return float(self._state[ck.RUDDER])
+
+    @property
+    def lock(self) -> float:
+        """The heave lock, 0 (free) to 1 (locked)."""
+        return float(self._state[ck.LOCK])
+
+    @property
+    def damping(self) -> float:
+        """The damping [N s/m] hybrid mode commands, rate limited."""
+        return float(self._state[ck.DAMPING])
+
+    @property
+    def _integral(self) -> float:
+        """The speed hold's integral term [N s/m]."""
+        return float(self._state[ck.INTEGRAL])
+
+    @property
+    def _t(self) -> float:
+        """The end time of the last step [s], when a command takes effect."""
+        return float(self._state[ck.TIME])
 
     def command(self, mode: str | None = None, speed_setpoint_m_s: float | None = None,
                 pto_damping_n_s_m: float | None = None,
@@ -160,92 +212,52 @@ class ControlStepper:
         """Take an autopilot or mission command; invalid ones raise and change nothing."""
         validate_command(mode=mode, pto_damping_n_s_m=pto_damping_n_s_m,
                          speed_setpoint_m_s=speed_setpoint_m_s, rudder_angle_rad=rudder_angle_rad)
+        s = self._state
         if rudder_angle_rad is not None:
-            self.rudder = float(rudder_angle_rad)
+            s[ck.RUDDER] = float(rudder_angle_rad)
         if mode is not None and mode != self.mode:
-            self.mode = mode
+            s[ck.MODE] = mode_code(mode)
             self.mode_timeline.append((self._t, mode))
         if pto_damping_n_s_m is not None:
-            self.damping_command = float(pto_damping_n_s_m)
-            self.speed_setpoint = None
+            s[ck.DAMPING_COMMAND] = float(pto_damping_n_s_m)
+            s[ck.SETPOINT] = math.nan
         if speed_setpoint_m_s is not None:
             # an autopilot may repeat its setpoint every cycle: only a new value restarts the
-            # integral (the filtered speed always runs on, see step)
+            # integral (the filtered speed always runs on)
             if float(speed_setpoint_m_s) != self.speed_setpoint:
-                self._integral = 0.0
-            self.speed_setpoint = float(speed_setpoint_m_s)
+                s[ck.INTEGRAL] = 0.0
+            s[ck.SETPOINT] = float(speed_setpoint_m_s)
 
-    @property
-    def _mode(self) -> str:
-        """The mode in force: hybrid while the helm asks a speed, else the commanded one."""
-        return 'hybrid' if self._helm_speed is not None else self.mode
-
-    @property
-    def _setpoint(self) -> float | None:
-        return self._helm_speed if self._helm_speed is not None else self.speed_setpoint
-
-    def _outputs(self, mode: str | None = None) -> dict[str, float]:
-        """The output signals; ``mode``: the mode in force when the caller has it."""
-        if mode is None:
-            mode = self._mode
-        hybrid = mode == 'hybrid'
-        setpoint = self._setpoint
-        return {_MODE: _MODE_CODES[mode],
-                _LOCK: self.lock,
-                _DAMPING: self.damping if hybrid else math.nan,
-                _SETPOINT: setpoint if hybrid and setpoint is not None else math.nan,
-                _RUDDER: self.rudder if self._helm_rudder is None else self._helm_rudder}
+    def compiled_step(self) -> tuple[str, tuple] | None:
+        """``('control', args)`` for control_kernel.whole_step (core/stepper.py); None when
+        following a helm, whose speed holds starting and ending ``mode_timeline`` records."""
+        return None if self.p.follow_helm else ('control', self._args)
 
     def initial_outputs(self) -> dict[str, float]:
-        return self._outputs()
-
-    def _follow_helm(self, inputs) -> None:
-        """Take the helm's rudder and speed setpoint of the last step (module docstring)."""
-        rudder = inputs[HELM.rudder_angle_rad]
-        self._helm_rudder = (min(max(rudder, -MAX_RUDDER_RAD), MAX_RUDDER_RAD)
-                             if rudder == rudder else None)
-        speed = inputs[HELM.speed_setpoint_m_s]
-        helm_speed = max(speed, 0.0) if speed == speed else None
-        if (helm_speed is None) != (self._helm_speed is None):
-            self._integral = 0.0            # a new speed hold starts its integral afresh
-            before = self._mode
-            self._helm_speed = helm_speed
-            if self._mode != before:
-                self.mode_timeline.append((self._t, self._mode))
-        self._helm_speed = helm_speed
+        """The outputs of the configured mode and commands, before the first step."""
+        ck.write_outputs(self._state, self._outputs)
+        return self._output_dict()
 
     def step(self, t_s, dt_s, inputs):
-        p = self.p
-        self._t = t_s + dt_s
-        if p.follow_helm:
-            self._follow_helm(inputs)
-        mode = self._mode
-        target_lock = 1.0 if mode == 'propulsion' else 0.0
-        ramp = dt_s / p.transition_s
-        self.lock = min(max(target_lock, self.lock - ramp), self.lock + ramp)
-        # the speed filter runs in every mode, so a speed hold starts from the mean speed
-        # (backward Euler: stable for any dt)
-        speed = inputs[_SPEED]
-        if self._speed is None:
-            self._speed = speed
-        self._speed += (speed - self._speed) * dt_s / (p.speed_filter_s + dt_s)
-        if mode == 'hybrid':
-            target = self._damping_target(dt_s)
-            rate = p.damping_rate_n_s_m_per_s * dt_s
-            self.damping = min(max(target, self.damping - rate), self.damping + rate)
-        return self._outputs(mode)
+        """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` held: whole_step."""
+        if self.p.follow_helm:
+            return self._step_following_helm(t_s, dt_s, inputs)
+        self._inputs[0] = inputs[_SPEED]
+        ck.whole_step(t_s, dt_s, self._inputs, self._outputs, self._args)
+        return self._output_dict()
 
-    def _damping_target(self, dt_s: float) -> float:
-        p = self.p
-        lo, hi = p.min_damping_n_s_m, p.max_damping_n_s_m
-        setpoint = self._setpoint
-        if setpoint is None:
-            return min(max(self.damping_command if self.damping_command is not None
-                           else self.damping, lo), hi)
-        error = setpoint - self._speed
-        proposal = self._integral + p.speed_ki_n_s_m3 * error * dt_s
-        # conditional integration: stop winding up against a damping limit
-        unclipped = lo + p.speed_kp_n_s2_m2 * error + proposal
-        if lo <= unclipped <= hi:
-            self._integral = proposal
-        return min(max(lo + p.speed_kp_n_s2_m2 * error + self._integral, lo), hi)
+    def _step_following_helm(self, t_s, dt_s, inputs):
+        """The compiled step, and the mode in force in ``mode_timeline`` when the helm's speed
+        hold starts or ends."""
+        self._inputs[:] = self._pick_inputs(inputs)
+        before = ck.mode_in_force(self._state)
+        ck.whole_step(t_s, dt_s, self._inputs, self._outputs, self._args)
+        if self._outputs[0] != before:
+            self.mode_timeline.append((self._t, MODES[int(self._outputs[0])]))
+        return self._output_dict()
+
+    def _output_dict(self) -> dict[str, float]:
+        """The outputs array as the output signals' dict (a display: cheaper than a zip)."""
+        mode, lock, damping, setpoint, rudder = self._outputs.tolist()
+        return {_MODE: mode, _LOCK: lock, _DAMPING: damping, _SETPOINT: setpoint,
+                _RUDDER: rudder}

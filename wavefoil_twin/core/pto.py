@@ -69,9 +69,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import NamedTuple
 
+import numpy as np
+
 from wavefoil_twin.core import pto_kernel
 from wavefoil_twin.core.signals import CONTROL
-from wavefoil_twin.core.stepper import check_finite, same_command
+from wavefoil_twin.core.stepper import check_finite
 from wavefoil_twin.errors import TwinConfigError
 
 FOIL_IDS = ('fwd', 'aft')
@@ -313,19 +315,28 @@ class PtoStepper:
         self.output_signals = tuple(self._prefix + q for q in _OUTPUT_QUANTITIES)
         self._pick_inputs = operator.itemgetter(*self.input_signals)
         self._template = dict.fromkeys(self.output_signals, 0.0)   # the outputs' dict, copied
-        self.substeps_used = 0          # diagnostics: RK4 substeps of the last macro step
-        self._currents = (0.0, 0.0, 0.0)
-        # cumulative W_mech, E_load, E_cu, E_conv, E_fric
-        self._ledger = (0.0, 0.0, 0.0, 0.0, 0.0)
-        self._clipped = 0
-        self._rest: tuple[float, dict] | None = None    # (command, outputs) while at rest
-        p = params
+        p = self.params
         self._generator = tuple(float(x) for x in (
             2.0 * math.pi / p.pole_width_m, p.emf_constant_v_s_per_m, p.internal_resistance_ohm,
             p.inductance_h, p.generator_efficiency, p.friction_damping_n_s_m,
             1.0 / p.generator_efficiency - 1.0, 1.5 * p.emf_constant_v_s_per_m ** 2,
             p.load_resistance_ohm, p.min_load_resistance_ohm, p.max_load_resistance_ohm,
             p.pole_width_m))
+        # currents, ledger, counts and the at-rest hold: pto_kernel.STATE_SIZE's layout
+        self._state = np.zeros(pto_kernel.STATE_SIZE)
+        self._held = np.zeros(len(self.output_signals))
+        self._args = (self._state, self._held, self._generator, substeps)
+        self._inputs = np.zeros(len(self.input_signals))
+        self._outputs = np.zeros(len(self.output_signals))
+
+    @property
+    def substeps_used(self) -> int:
+        """Diagnostics: the RK4 substeps of the last macro step (0 for a foil held at rest)."""
+        return int(self._state[pto_kernel.SUBSTEPS_USED])
+
+    def compiled_step(self) -> tuple[str, tuple]:
+        """``('pto', args)`` for pto_kernel.whole_step (core/stepper.py): every step compiles."""
+        return 'pto', self._args
 
     def initial_outputs(self) -> dict[str, float]:
         """All zeros except damping and load resistance at the configured load."""
@@ -340,38 +351,22 @@ class PtoStepper:
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
         """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` (step n-1 outputs) held.
 
-        The damping realisation, the substep count, the RK4 substeps of the three phase
-        circuits and the ledger (eq. 3.65-3.67) and the output values are the compiled kernel
-        core/pto_kernel.step; here are the inputs, the locked foil's shortcut and the state.
+        All of it is the compiled pto_kernel.whole_step. Raises TwinConfigError for a bad step
+        and IntegrationError for non-finite kinematics (the engine's fused loop, which checks
+        the outputs instead, can only meet those after a non-finite output it reports).
         """
-        h0, v0, a0, cmd = self._read_inputs(t_s, dt_s, inputs)   # cmd NaN: configured load
-        # a locked foil (no relative motion, no current) leaves the circuit and the ledger as
-        # they are: the previous outputs hold exactly
-        currents = self._currents
-        at_rest = v0 == 0.0 and a0 == 0.0 and not any(currents)
-        if at_rest and self._rest is not None and same_command(self._rest[0], cmd):
-            self.substeps_used = 0
-            return self._rest[1].copy()
-        n, clipped, currents, ledger, n_clipped, values = pto_kernel.step(
-            self._generator, cmd, h0, v0, a0, currents, self._ledger, self._clipped,
-            self.substeps, dt_s, at_rest)
+        values = self._pick_inputs(inputs)
+        if not (dt_s > 0.0 and math.isfinite(dt_s)
+                and math.isfinite(values[0] + values[1] + values[2])):
+            self._reject(t_s, dt_s, values)
+        self._inputs[:] = values
+        pto_kernel.whole_step(t_s, dt_s, self._inputs, self._outputs, self._args)
         out = self._template.copy()
-        out.update(zip(self.output_signals, values))
-        self._rest = (cmd, out.copy()) if at_rest and not clipped else None
-        self.substeps_used = n
-        self._currents, self._ledger, self._clipped = currents, ledger, n_clipped
+        out.update(zip(self.output_signals, self._outputs.tolist()))
         return out
 
-    def _read_inputs(self, t_s: float, dt_s: float,
-                     inputs: Mapping[str, float]) -> tuple[float, float, float, float]:
-        """(h_e [m], h_e' [m/s], h_e'' [m/s^2], damping command [N s/m]) from ``inputs``.
-
-        Raises TwinConfigError for a bad step and IntegrationError for non-finite kinematics.
-        """
+    def _reject(self, t_s: float, dt_s: float, values: tuple) -> None:
+        """Raise TwinConfigError for a bad step, IntegrationError for non-finite kinematics."""
         if not (dt_s > 0.0 and math.isfinite(dt_s)):
             raise TwinConfigError(f'{self.name}: dt_s must be finite and > 0, got {dt_s!r}')
-        h0, v0, a0, cmd = self._pick_inputs(inputs)
-        h0, v0, a0, cmd = float(h0), float(v0), float(a0), float(cmd)
-        if not math.isfinite(h0 + v0 + a0):
-            check_finite(self.name, t_s, {self._in_h: h0, self._in_v: v0, self._in_a: a0})
-        return h0, v0, a0, cmd
+        check_finite(self.name, t_s, dict(zip(self.input_signals[:3], map(float, values))))

@@ -1,14 +1,14 @@
 """Compiled macro step of the PMTLG power take-off (core/pto.py), one call per macro step.
 
-``PtoStepper.step`` keeps the inputs, the locked foil's shortcut and the signals' names, and
-calls ``step``: the damping realisation, the substep count, ``advance`` for the RK4 substeps of
-the three phase circuits (eq. 3.65-3.66) and the ledger's rates, then the currents, the ledger
-and the output values at the step's end. The RK4 state is always (i_u, i_v, i_w, W_mech,
-E_load, E_cu, E_conv, E_fric): without inductance the currents are algebraic
-(i_p = e_p / (R_i + R_L)), their derivatives zero and the three entries stay 0. The
-expressions are core/pto.py's (``_realise_damping``, ``equivalent_damping_n_s_m``, the module
-doc's force and ledger), in the same order, so numba without fastmath and with the same libm
-sin and cos gives the doubles CPython gives; cached on disk (core/jit_kernel.py).
+``whole_step`` is all of ``PtoStepper.step``: the locked foil's shortcut (the outputs held while
+the foil rests with the same command), the damping realisation, the substep count,
+``advance`` for the RK4 substeps of the three phase circuits (eq. 3.65-3.66) and the
+ledger's rates, then the currents, the ledger and the output values at the step's end. The RK4
+state is always (i_u, i_v, i_w, W_mech, E_load, E_cu, E_conv, E_fric): without inductance the
+currents are algebraic (i_p = e_p / (R_i + R_L)), their derivatives zero and the three entries
+stay 0. The expressions are core/pto.py's (``_realise_damping``, ``equivalent_damping_n_s_m``,
+the module doc's force and ledger), in the same order, so numba without fastmath and with the
+same libm sin and cos gives the doubles CPython gives; cached on disk (core/jit_kernel.py).
 
 ``c`` packs the step's circuit: (2 pi / w_p, e_c, R_i, R_i + R_L, L_i, eta_g, c_f,
 1/eta_g - 1, R_L), SI units; ``g`` the generator, once at build time (``GENERATOR``).
@@ -28,6 +28,12 @@ MAX_ACCURACY_SUBSTEPS = 1000     # cap for the phase-advance criterion only
 # R_L max, w_p
 GENERATOR = ('k', 'e_c', 'r_i', 'ind', 'eta', 'c_f', 'conv', 'c15', 'r_config', 'r_min', 'r_max',
              'pole_width')
+# ``state``, the stepper's float64 state array, by index: the phase currents i_u, i_v, i_w [A];
+# the ledger W_mech, E_load, E_cu, E_conv, E_fric [J]; the count of clipped steps; the RK4
+# substeps of the last step; 1.0 while ``held`` holds the outputs of a foil at rest, and the
+# damping command [N s/m] (NaN: none) they were computed for
+CURRENTS, LEDGER, CLIPPED, SUBSTEPS_USED, RESTING, REST_COMMAND = 0, 3, 8, 9, 10, 11
+STATE_SIZE = 12
 
 
 @kernel
@@ -124,43 +130,75 @@ def substep_count(g, n_min, dt, r_tot, v0, a0):
 
 
 @kernel
-def step(g, cmd, h0, v0, a0, currents, ledger, n_clipped, n_min, dt, at_rest):
-    """One macro step of PtoStepper.step from the held relative heave ``h0`` [m], rate ``v0``
-    [m/s] and acceleration ``a0`` [m/s^2], the damping command ``cmd`` (NaN: none), the phase
-    currents (3) and the ledger (5) at the step's start and the count of clipped steps.
+def _copy(source, target):
+    """target[:] = source for 1-D arrays of one length (a loop: cheaper to compile)."""
+    for j in range(source.size):
+        target[j] = source[j]
 
-    ``at_rest``: no relative motion and no current; no substeps then. Returns (substeps,
-    clipped, currents, ledger, count of clipped steps, the 21 output values in
-    PtoStepper.output_signals order), the outputs as core/pto.py's module doc gives them:
-    the force in the current form ``-e_c sum(k_p i_p) / eta_g``, load power and phase voltages
-    from R_L (eq. 3.67), the EMFs (eq. 3.65), the ledger and the magnetic energy.
+
+@kernel
+def whole_step(t_s, dt_s, inputs, outputs, args):
+    """PtoStepper.step from ``t_s`` to ``t_s + dt_s`` [s] (core/stepper.py's compiled step).
+
+    ``inputs``: the relative heave h_e [m], its rate [m/s] and acceleration [m/s^2] and the
+    damping command [N s/m] (NaN: none), held over the step; ``outputs``: the 21 values of
+    PtoStepper.output_signals as core/pto.py's module doc gives them: the force in the current
+    form ``-e_c sum(k_p i_p) / eta_g``, load power and phase voltages from R_L (eq. 3.67), the
+    EMFs (eq. 3.65), the ledger and the magnetic energy. ``args``: (``state``, float64 array
+    as ``STATE_SIZE`` lays it out; ``held``, the 21 outputs of the foil at rest; ``g``,
+    ``GENERATOR``; the minimum substep count, int).
+
+    A foil at rest (no relative motion, no current) takes no substeps; a locked foil leaves the
+    circuit and the ledger as they are, so while it rests with the same command (NaN equals
+    NaN, core/stepper.same_command) the held outputs are exact.
     """
+    state, held, g, n_min = args
+    h0, v0, a0, cmd = inputs[0], inputs[1], inputs[2], inputs[3]
+    at_rest = (v0 == 0.0 and a0 == 0.0 and state[CURRENTS] == 0.0
+               and state[CURRENTS + 1] == 0.0 and state[CURRENTS + 2] == 0.0)
+    rest_cmd = state[REST_COMMAND]
+    if at_rest and state[RESTING] == 1.0 and (
+            rest_cmd == cmd or (rest_cmd != rest_cmd and cmd != cmd)):
+        state[SUBSTEPS_USED] = 0.0
+        _copy(held, outputs)
+        return
     k, e_c, r_i, ind, eta, c_f, conv, c15 = g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7]
     r_load, clipped = realise_damping(g, cmd)
     if clipped:
-        n_clipped += 1
+        state[CLIPPED] += 1.0
     r_tot = r_i + r_load
     y = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if ind > 0.0:
-        y = (currents[0], currents[1], currents[2], 0.0, 0.0, 0.0, 0.0, 0.0)
-    n = 0 if at_rest else substep_count(g, n_min, dt, r_tot, v0, a0)
+        y = (state[CURRENTS], state[CURRENTS + 1], state[CURRENTS + 2], 0.0, 0.0, 0.0, 0.0,
+             0.0)
+    n = 0 if at_rest else substep_count(g, n_min, dt_s, r_tot, v0, a0)
     if n > 0:
-        y = advance((k, e_c, r_i, r_tot, ind, eta, c_f, conv, r_load), h0, v0, a0, y, n, dt)
-    theta = k * (h0 + dt * (v0 + 0.5 * a0 * dt))
+        y = advance((k, e_c, r_i, r_tot, ind, eta, c_f, conv, r_load), h0, v0, a0, y, n, dt_s)
+    theta = k * (h0 + dt_s * (v0 + 0.5 * a0 * dt_s))
     cu, sn = math.cos(theta), math.sin(theta)
-    cv, cw, v = -0.5 * cu + SQRT3_2 * sn, -0.5 * cu - SQRT3_2 * sn, v0 + a0 * dt
+    cv, cw, v = -0.5 * cu + SQRT3_2 * sn, -0.5 * cu - SQRT3_2 * sn, v0 + a0 * dt_s
     if ind > 0.0:
         iu, iv, iw = y[0], y[1], y[2]
     else:
         gain = e_c * v / r_tot
         iu, iv, iw = gain * cu, gain * cv, gain * cw
-    led = (ledger[0] + y[3], ledger[1] + y[4], ledger[2] + y[5], ledger[3] + y[6],
-           ledger[4] + y[7])
+    for j in range(5):
+        state[LEDGER + j] += y[3 + j]
     sq = iu * iu + iv * iv + iw * iw
     ecv = e_c * v
     c_gen = c15 / (eta * (r_i + r_load))
-    out = (c_f + c_gen, c_gen, r_load, -e_c * (cu * iu + cv * iv + cw * iw) / eta,
-           r_load * sq, iu, iv, iw, r_load * iu, r_load * iv, r_load * iw,
-           ecv * cu, ecv * cv, ecv * cw, led[1], led[0], led[2], led[3], led[4],
-           0.5 * ind * sq, float(n_clipped))
-    return n, clipped, (iu, iv, iw), led, n_clipped, out
+    outputs[0], outputs[1], outputs[2] = c_f + c_gen, c_gen, r_load
+    outputs[3] = -e_c * (cu * iu + cv * iv + cw * iw) / eta
+    outputs[4], outputs[5], outputs[6], outputs[7] = r_load * sq, iu, iv, iw
+    outputs[8], outputs[9], outputs[10] = r_load * iu, r_load * iv, r_load * iw
+    outputs[11], outputs[12], outputs[13] = ecv * cu, ecv * cv, ecv * cw
+    outputs[14], outputs[15] = state[LEDGER + 1], state[LEDGER]
+    outputs[16], outputs[17], outputs[18] = state[LEDGER + 2], state[LEDGER + 3], state[LEDGER + 4]
+    outputs[19], outputs[20] = 0.5 * ind * sq, state[CLIPPED]
+    state[CURRENTS], state[CURRENTS + 1], state[CURRENTS + 2] = iu, iv, iw
+    state[SUBSTEPS_USED] = n
+    resting = at_rest and not clipped
+    state[RESTING] = 1.0 if resting else 0.0
+    if resting:
+        state[REST_COMMAND] = cmd
+        _copy(outputs, held)
