@@ -15,8 +15,9 @@ from typing import Callable, Iterable, Mapping, Sequence
 import numpy as np
 
 from wavefoil_twin.core.stepper import Stepper, check_outputs
-from wavefoil_twin.errors import TwinConfigError
+from wavefoil_twin.errors import IntegrationError, TwinConfigError
 from wavefoil_twin.sim.config import check_run_settings
+from wavefoil_twin.sim.fused import CHUNK_STEPS, DONE, FAILED, FusedSteps
 
 INTERRUPTED = 'interrupted'      # the error of a run that stop() ended early
 # Rows a run keeps in memory before thinning (RowStore): 2**19 rows of ~111 signals are ~0.47 GB;
@@ -97,6 +98,30 @@ class RowStore:
         self._kept += 1
         if self._kept >= self.keep_rows:
             self._thin()
+
+    def extend(self, times: np.ndarray, rows: np.ndarray) -> None:
+        """The rows ``rows`` (m, len(names)) at ``times`` (m,) [s], as m calls of ``append``
+        would keep them, copied block by block."""
+        m, i, last_kept = len(times), 0, -1
+        while i < m:
+            first = i + (-self.given) % self.stride     # the next row ``append`` would keep
+            if first >= m:
+                self.given += m - i
+                break
+            if self._k == self._room:
+                self._open_block()
+            take = min(-(-(m - first) // self.stride), self._room - self._k,
+                       self.keep_rows - self._kept)
+            end = first + (take - 1) * self.stride + 1
+            k = self._k
+            self._times[-1][k:k + take] = times[first:end:self.stride]
+            self._blocks[-1][k:k + take] = rows[first:end:self.stride]
+            self._k, self._kept = k + take, self._kept + take
+            self.given += end - i
+            i, last_kept = end, end - 1
+            if self._kept >= self.keep_rows:
+                self._thin()
+        self._last = None if last_kept == m - 1 else (float(times[-1]), tuple(rows[-1]))
 
     def _open_block(self) -> None:
         self._times.append(np.empty(self.chunk_rows))
@@ -277,6 +302,54 @@ class JacobiLoop:
                 after_step(n, signals)
         return None
 
+    def advance_compiled(self, n_steps: int, names: Sequence[str], *,
+                         row: Callable[[int, dict], None],
+                         rows: Callable[[np.ndarray, np.ndarray], None],
+                         stop: Callable[[], bool] | None = None) -> str | None:
+        """``advance`` without a hook before the steps, in runs of up to ``CHUNK_STEPS``
+        steps through the compiled path (sim/fused.py) while every stepper's step is
+        compiled, one Python step at a time otherwise: the same doubles either way.
+
+        ``rows(times, values)`` gets each compiled run's rows (signals in ``names`` order),
+        ``row(n, signals)`` each Python step's signals; ``stop()`` is asked between runs.
+        """
+        fused = FusedSteps.of(self.steppers, names)
+        end = self.n + n_steps
+        times, values = np.empty(CHUNK_STEPS), np.empty((CHUNK_STEPS, len(names)))
+        while self.n < end:
+            if stop is not None and stop():
+                return None
+            chunk = min(end, (self.n // CHUNK_STEPS + 1) * CHUNK_STEPS) - self.n
+            args = fused.args() if fused is not None else None
+            done = status = 0
+            if args is not None:
+                vector = np.array([self.signals[name] for name in names])
+                done, status = fused.advance(args, self.n + 1, chunk, self.dt_s, vector,
+                                             times, values)
+                if done:
+                    self.signals = dict(zip(names, vector.tolist()))
+                    self.n += done
+                    rows(times[:done], values[:done])
+                if status == FAILED:
+                    return _failure(self.steppers, self.n * self.dt_s + self.dt_s,
+                                    fused.failed_outputs())
+                if status == DONE:
+                    continue
+            error = self.advance(1 if args is not None else chunk, after_step=row, stop=stop)
+            if error is not None:
+                return error
+        return None
+
+
+def _failure(steppers: Sequence[Stepper], t_s: float,
+             outputs: Sequence[Mapping[str, float]]) -> str:
+    """The message of a compiled step whose outputs failed ``OutputCheck``: check_each's."""
+    try:
+        check_each(steppers, t_s, outputs)
+    except IntegrationError as exc:
+        return str(exc)
+    raise AssertionError('the compiled check failed a step that check_each passes')
+
 
 def run(steppers: Sequence[Stepper], duration_s: float, dt_s: float, *,
         before_step: Callable[[int, float], None] | None = None,
@@ -297,7 +370,7 @@ def run(steppers: Sequence[Stepper], duration_s: float, dt_s: float, *,
         ``before_step(n, t_s)`` runs before step n, which advances from ``t_s``: a mission
         changes commands or the sea state there.
     progress : callable, optional
-        ``progress(t_s)`` every 500 steps.
+        ``progress(t_s)`` every ``CHUNK_STEPS`` (500) steps.
     stop : callable, optional
         ``stop()`` true ends the run before the next step (an interrupt): the rows so far,
         ``complete=False`` and the error ``'interrupted'``.
@@ -331,10 +404,21 @@ def run(steppers: Sequence[Stepper], duration_s: float, dt_s: float, *,
         append(t, row)
         if sink is not None:
             to_sink(t, row)
-        if progress is not None and n % 500 == 0:
+        if progress is not None and n % CHUNK_STEPS == 0:
             progress(t)
 
-    error = loop.advance(n_steps, before_step=before_step, after_step=record, stop=stop)
+    def record_rows(times: np.ndarray, rows: np.ndarray) -> None:
+        store.extend(times, rows)
+        if sink is not None:
+            for t, row in zip(times.tolist(), rows.tolist()):
+                to_sink(t, row)
+        if progress is not None and loop.n % CHUNK_STEPS == 0:
+            progress(float(times[-1]))
+
+    if before_step is None:
+        error = loop.advance_compiled(n_steps, names, row=record, rows=record_rows, stop=stop)
+    else:
+        error = loop.advance(n_steps, before_step=before_step, after_step=record, stop=stop)
     if error is None and loop.n < n_steps:
         error = INTERRUPTED
     return store.timeseries(complete=error is None, error=error)

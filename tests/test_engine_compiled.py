@@ -1,0 +1,135 @@
+"""The engine's compiled path (sim/fused.py, core/macro_kernel.py) gives the Python loop's
+doubles: runs of macro steps in one compiled call, the switch between the two paths, the
+failure report, the rows kept (RowStore.extend) and the progress and stop hooks."""
+import math
+
+import numpy as np
+import pytest
+
+from wavefoil_twin.sim import engine
+from wavefoil_twin.sim.config import load_config
+from wavefoil_twin.sim.fused import CHUNK_STEPS, FusedSteps
+from wavefoil_twin.sim.model import build_vessel
+
+# (config, --set overrides, dt [s]): FLEUR's three modes in head and following seas, the 5 m
+# vessel turning in an oblique regular sea and running in an irregular one
+CASES = {
+    'propulsion': ('fleur', ['control.mode=propulsion'], 0.01),
+    'recovery': ('fleur', ['control.mode=recovery'], 0.01),
+    'hybrid': ('fleur', ['control.mode=hybrid', 'control.speed_setpoint_m_s=0.3'], 0.01),
+    'following': ('fleur', ['control.mode=propulsion', 'waves.heading=following'], 0.01),
+    'following recovery': ('fleur', ['control.mode=recovery', 'waves.heading=following'],
+                           0.01),
+    'manoeuvring': ('autonaut5m', ['waves.relative_heading_deg=135', 'rudder.angle_deg=10'],
+                    0.015),
+    'irregular': ('autonaut5m', ['waves.type=jonswap', 'waves.significant_height_m=1.75',
+                                 'waves.peak_period_s=5'], 0.015),
+}
+
+
+def _steppers(case):
+    config, sets, dt_s = CASES[case]
+    return build_vessel(load_config(config, sets)).steppers, dt_s
+
+
+def _python(steppers, duration_s, dt_s, **kw):
+    """The Python loop: a hook before every step keeps the engine off the compiled path."""
+    return engine.run(steppers, duration_s, dt_s, before_step=lambda n, t: None, **kw)
+
+
+@pytest.mark.parametrize('case', list(CASES))
+def test_the_compiled_path_gives_the_python_loops_doubles(case):
+    steppers, dt_s = _steppers(case)
+    names = sorted(engine.merged_initial(steppers))
+    assert FusedSteps.of(steppers, names).args() is not None     # the path is taken
+    compiled = engine.run(steppers, 12.0, dt_s)
+    python = _python(_steppers(case)[0], 12.0, dt_s)
+    assert compiled.complete and python.complete
+    assert compiled.names == python.names
+    assert compiled.t_s.tobytes() == python.t_s.tobytes()
+    assert compiled.values.tobytes() == python.values.tobytes()   # NaN and -0.0 included
+
+
+def test_switching_between_the_paths_keeps_the_doubles():
+    """A stepper that needs Python for a while (compiled_step None) sends those steps through
+    the Python loop; the runs on either side stay compiled."""
+    steppers, dt_s = _steppers('hybrid')
+    control = next(s for s in steppers if s.name == 'control')
+    compiled_step = control.compiled_step
+    calls = []
+
+    def stop():                     # asked before every run of compiled steps
+        calls.append(len(calls))
+        return False
+    control.compiled_step = lambda: None if len(calls) in (2, 3) else compiled_step()
+    mixed = engine.run(steppers, 30.0, dt_s, stop=stop)
+    python = _python(_steppers('hybrid')[0], 30.0, dt_s)
+    assert mixed.values.tobytes() == python.values.tobytes()
+
+
+def test_a_non_finite_state_fails_the_compiled_run_as_it_fails_the_python_loop():
+    def poisoned(path):
+        steppers, dt_s = _steppers('propulsion')
+        hull = next(s for s in steppers if s.name == 'hull')
+        n_poison = 2 * CHUNK_STEPS + 1
+
+        def poison():
+            hull.y[3] = math.nan
+        if path == 'python':
+            return engine.run(steppers, 20.0, dt_s,
+                              before_step=lambda n, t: poison() if n == n_poison else None)
+        starts = []
+
+        def stop():
+            starts.append(1)
+            if len(starts) == 3:    # before step 2 x CHUNK_STEPS + 1
+                poison()
+            return False
+        return engine.run(steppers, 20.0, dt_s, stop=stop)
+    compiled, python = poisoned('compiled'), poisoned('python')
+    assert not compiled.complete
+    assert compiled.error == python.error
+    assert compiled.error.startswith('hull: state non-finite at t=10.010 s')
+    assert compiled.values.tobytes() == python.values.tobytes()   # the rows before it kept
+
+
+def test_progress_and_stop_come_between_runs_of_steps():
+    steppers, dt_s = _steppers('propulsion')
+    seen = []
+    ts = engine.run(steppers, 25.0, dt_s, progress=seen.append,
+                    stop=lambda: len(seen) >= 3)
+    assert seen == pytest.approx([5.0, 10.0, 15.0])
+    assert not ts.complete and ts.error == engine.INTERRUPTED
+    assert ts.t_s[-1] == pytest.approx(15.0)
+
+
+def test_the_compiled_rows_thin_out_as_appended_rows_do():
+    steppers, dt_s = _steppers('propulsion')
+    compiled = engine.run(steppers, 12.0, dt_s, keep_rows=100)
+    python = _python(_steppers('propulsion')[0], 12.0, dt_s, keep_rows=100)
+    assert compiled.t_s.size < 200
+    assert compiled.t_s.tobytes() == python.t_s.tobytes()
+    assert compiled.values.tobytes() == python.values.tobytes()
+
+
+@pytest.mark.parametrize('keep_rows, chunk_rows', [(2, 1), (3, 2), (8, 5), (16, 4), (7, 7)])
+def test_row_store_extend_keeps_what_appends_keep(keep_rows, chunk_rows):
+    rng = np.random.default_rng(keep_rows * 10 + chunk_rows)
+    for _ in range(40):
+        n = int(rng.integers(1, 80))
+        t, v = np.arange(n, dtype=float), rng.normal(size=(n, 3))
+        one, many = (engine.RowStore(['a', 'b', 'c'], keep_rows, chunk_rows) for _ in range(2))
+        for i in range(n):
+            one.append(t[i], tuple(v[i]))
+        i = 0
+        while i < n:                # batches of random sizes, some rows appended one by one
+            m = min(int(rng.integers(1, 12)), n - i)
+            if rng.random() < 0.3:
+                many.append(t[i], tuple(v[i]))
+                m = 1
+            else:
+                many.extend(t[i:i + m], v[i:i + m])
+            i += m
+        (ta, va), (tb, vb) = one.arrays(), many.arrays()
+        assert ta.tobytes() == tb.tobytes() and va.tobytes() == vb.tobytes()
+        assert (one.stride, one.given) == (many.stride, many.given)
