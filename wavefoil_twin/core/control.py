@@ -135,7 +135,9 @@ class ControlStepper:
 
     The step is the compiled core/control_kernel.whole_step over the state array; ``command``
     writes it between steps. The commanded mode, damping command, speed setpoint and rudder
-    angle, the heave lock and the damping read it.
+    angle, the heave lock and the damping read it. ``mode_timeline`` takes the mode changes a
+    helm's speed hold makes from the kernel's event buffer, which step() and compiled_step()
+    drain (control_kernel.EVENT_CAPACITY says why it never fills).
     """
 
     name = 'control'
@@ -161,10 +163,27 @@ class ControlStepper:
         s[ck.DAMPING] = (params.pto_damping_n_s_m if params.pto_damping_n_s_m is not None
                          else 0.5 * (params.min_damping_n_s_m + params.max_damping_n_s_m))
         constants = tuple(float(getattr(params, key)) for key in ck.CONSTANTS)
-        self._args = (s, constants)
+        self._events = np.zeros((ck.EVENT_CAPACITY, 2))
+        self._args = (s, constants, self._events)
         self._inputs = np.zeros(len(self.input_signals))
         self._outputs = np.zeros(len(self.output_signals))
-        self.mode_timeline: list[tuple[float, str]] = [(0.0, self.mode)]
+        self._timeline: list[tuple[float, str]] = [(0.0, self.mode)]
+
+    @property
+    def mode_timeline(self) -> list[tuple[float, str]]:
+        """(t [s], mode) from t = 0 on: each new commanded mode, and the mode in force each time
+        a helm's speed hold starts or ends (hybrid while it lasts)."""
+        self._drain_events()
+        return self._timeline
+
+    def _drain_events(self) -> None:
+        """Move the kernel's mode change events, in order, to the end of the timeline."""
+        s = self._state
+        count = int(s[ck.EVENT_COUNT])
+        if count:
+            self._timeline.extend((t, MODES[int(code)])
+                                  for t, code in self._events[:count].tolist())
+            s[ck.EVENT_COUNT] = 0.0
 
     @property
     def mode(self) -> str:
@@ -217,7 +236,7 @@ class ControlStepper:
             s[ck.RUDDER] = float(rudder_angle_rad)
         if mode is not None and mode != self.mode:
             s[ck.MODE] = mode_code(mode)
-            self.mode_timeline.append((self._t, mode))
+            self.mode_timeline.append((self._t, mode))      # after the drained events
         if pto_damping_n_s_m is not None:
             s[ck.DAMPING_COMMAND] = float(pto_damping_n_s_m)
             s[ck.SETPOINT] = math.nan
@@ -228,10 +247,11 @@ class ControlStepper:
                 s[ck.INTEGRAL] = 0.0
             s[ck.SETPOINT] = float(speed_setpoint_m_s)
 
-    def compiled_step(self) -> tuple[str, tuple] | None:
-        """``('control', args)`` for control_kernel.whole_step (core/stepper.py); None when
-        following a helm, whose speed holds starting and ending ``mode_timeline`` records."""
-        return None if self.p.follow_helm else ('control', self._args)
+    def compiled_step(self) -> tuple[str, tuple]:
+        """``('control', args)`` for control_kernel.whole_step (core/stepper.py), the event
+        buffer drained for the run of compiled steps to come."""
+        self._drain_events()
+        return 'control', self._args
 
     def initial_outputs(self) -> dict[str, float]:
         """The outputs of the configured mode and commands, before the first step."""
@@ -247,13 +267,11 @@ class ControlStepper:
         return self._output_dict()
 
     def _step_following_helm(self, t_s, dt_s, inputs):
-        """The compiled step, and the mode in force in ``mode_timeline`` when the helm's speed
-        hold starts or ends."""
+        """The compiled step with the helm's commands, its mode change event drained."""
         self._inputs[:] = self._pick_inputs(inputs)
-        before = ck.mode_in_force(self._state)
         ck.whole_step(t_s, dt_s, self._inputs, self._outputs, self._args)
-        if self._outputs[0] != before:
-            self.mode_timeline.append((self._t, MODES[int(self._outputs[0])]))
+        if self._state[ck.EVENT_COUNT]:
+            self._drain_events()
         return self._output_dict()
 
     def _output_dict(self) -> dict[str, float]:

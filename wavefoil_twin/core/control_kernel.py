@@ -4,10 +4,12 @@
 follows one, the heave-lock ramp, the speed filter, the hybrid damping target (PI speed hold
 with conditional integration, or the damping command) behind the damping's rate limit, and the
 outputs (core/control.py's module doc). Commands from missions and nodes
-(``ControlStepper.command``) write the state array between steps. ``_lower`` and ``_upper``
-are Python's ``min`` and ``max`` of two floats (the first argument unless the second compares
-smaller or larger), so a step called from Python and one in the engine's compiled loop give
-the same doubles, -0.0 and NaN included. Cached on disk (core/jit_kernel.py).
+(``ControlStepper.command``) write the state array between steps; a helm's speed hold starting
+or ending changes the mode in force within a step, which records the change in an event buffer
+that ControlStepper drains into its ``mode_timeline``. ``_lower`` and ``_upper`` are Python's
+``min`` and ``max`` of two floats (the first argument unless the second compares smaller or
+larger), so a step called from Python and one in the engine's compiled loop give the same
+doubles, -0.0 and NaN included. Cached on disk (core/jit_kernel.py).
 """
 from __future__ import annotations
 
@@ -25,10 +27,19 @@ MAX_RUDDER_RAD = 0.5 * math.pi     # what a command may ask; the rudder's own li
 # heave lock (0 free, 1 locked); the damping hybrid mode commands [N s/m]; the speed hold's
 # integral [N s/m]; the filtered surge speed [m/s] and 1.0 once it has taken a speed; the
 # damping command, the speed setpoint [m/s], the helm's speed setpoint [m/s] and rudder
-# command [rad] (NaN: none); the commanded rudder angle [rad]; the end time of the last step [s]
+# command [rad] (NaN: none); the commanded rudder angle [rad]; the end time of the last step [s];
+# the number of mode changes in ``events`` not yet drained
 (MODE, LOCK, DAMPING, INTEGRAL, SPEED, SPEED_STARTED, DAMPING_COMMAND, SETPOINT, HELM_SPEED,
- HELM_RUDDER, RUDDER, TIME) = range(12)
-STATE_SIZE = 12
+ HELM_RUDDER, RUDDER, TIME, EVENT_COUNT) = range(13)
+STATE_SIZE = 13
+# ``events``, float64 (EVENT_CAPACITY, 2): per change of the mode in force, the end time [s] of
+# its step and the new mode's code. The mode in force changes only when a helm's speed hold
+# starts or ends, at most once a step; ControlStepper drains the buffer after every Python step
+# and in compiled_step(), which the engine calls before each run of at most
+# sim/fused.CHUNK_STEPS (500) compiled steps, so CHUNK_STEPS + 1 events hold a run's with one
+# to spare (tests/test_control_kernel.py checks it against CHUNK_STEPS). Not imported from
+# sim/fused.py: that imports core/macro_kernel.py, which imports this module.
+EVENT_CAPACITY = 501
 # ``constants``, by index (ControlStepper packs them from ControlParams, SI units): the lock
 # ramp's transition time, the damping rate limit, the speed hold's kp and ki, the speed filter's
 # time constant, the damping range, and 1.0 when the controller follows a helm
@@ -107,19 +118,34 @@ def write_outputs(state, outputs):
 
 
 @kernel
+def record_event(state, events, mode):
+    """Append (the step's end time [s], ``mode``'s code) to ``events``."""
+    k = int(state[EVENT_COUNT])
+    events[k, 0] = state[TIME]
+    events[k, 1] = mode
+    state[EVENT_COUNT] = k + 1.0
+
+
+@kernel
 def whole_step(t_s, dt_s, inputs, outputs, args):
     """ControlStepper.step from ``t_s`` to ``t_s + dt_s`` [s] (core/stepper.py's compiled step).
 
     ``inputs``: the surge speed [m/s], then, when following a helm, its rudder command [rad]
     and speed setpoint [m/s]; ``outputs``: ControlStepper.output_signals. ``args``:
     (``state``, float64 array as ``STATE_SIZE`` lays it out; ``constants``, 8 floats as
-    ``CONSTANTS`` names them). The lock ramps towards the mode's over the transition time; the
-    speed filter is first order, backward Euler (stable for any dt), and runs in every mode so
-    that a speed hold starts from the mean speed; the damping follows its target at the rate
-    limit.
+    ``CONSTANTS`` names them; ``events``, float64 (EVENT_CAPACITY, 2), the mode changes not yet
+    drained). The lock ramps towards the mode's over the transition time; the speed filter is
+    first order, backward Euler (stable for any dt), and runs in every mode so that a speed
+    hold starts from the mean speed; the damping follows its target at the rate limit. A step
+    that changes the mode in force records it in ``events``. Raises RuntimeError, before any
+    change, when a step following a helm finds ``events`` full (not drained in time).
     """
-    state, constants = args
-    if constants[7] == 1.0:
+    state, constants, events = args
+    following_helm = constants[7] == 1.0
+    if following_helm and state[EVENT_COUNT] >= events.shape[0]:
+        raise RuntimeError('control: mode change events not drained (ControlStepper)')
+    before = mode_in_force(state)
+    if following_helm:
         take_helm(state, inputs[1], inputs[2])
     mode = mode_in_force(state)
     target_lock = 1.0 if mode == PROPULSION else 0.0
@@ -138,3 +164,5 @@ def whole_step(t_s, dt_s, inputs, outputs, args):
         state[DAMPING] = _lower(_upper(target, damping - rate), damping + rate)
     state[TIME] = t_s + dt_s
     write_outputs(state, outputs)
+    if outputs[0] != before:
+        record_event(state, events, outputs[0])
