@@ -2,15 +2,22 @@
 doubles: runs of macro steps in one compiled call, the switch between the two paths, the
 failure report, the rows kept (RowStore.extend) and the progress and stop hooks."""
 import math
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from wavefoil_twin.core.signals import CONTROL
 from wavefoil_twin.sim import engine
 from wavefoil_twin.sim.config import load_config
 from wavefoil_twin.sim.fused import CHUNK_STEPS, FusedSteps
 from wavefoil_twin.sim.model import build_vessel
 
+ROOT = Path(__file__).resolve().parents[1]
 # (config, --set overrides, dt [s]): FLEUR's three modes in head and following seas, the 5 m
 # vessel turning in an oblique regular sea and running in an irregular one
 CASES = {
@@ -133,3 +140,46 @@ def test_row_store_extend_keeps_what_appends_keep(keep_rows, chunk_rows):
         (ta, va), (tb, vb) = one.arrays(), many.arrays()
         assert ta.tobytes() == tb.tobytes() and va.tobytes() == vb.tobytes()
         assert (one.stride, one.given) == (many.stride, many.given)
+
+
+def test_a_run_ends_after_the_step_its_watched_signal_leaves_its_value():
+    """``advance_compiled(until=...)``: a mission leg ends on the step its helm moves on; here
+    the controller's mode, commanded between two runs of compiled steps."""
+    steppers, dt_s = _steppers('propulsion')
+    control = next(s for s in steppers if s.name == 'control')
+    loop = engine.JacobiLoop(steppers, dt_s)
+    names = sorted(loop.signals)
+    starts, rows, single = [], [], []
+
+    def stop():
+        starts.append(loop.n)
+        if len(starts) == 2:
+            control.command(mode='recovery')
+        return False
+    mode = loop.signals[CONTROL.mode]
+    error = loop.advance_compiled(
+        5 * CHUNK_STEPS, names, row=lambda n, s: single.append(n),
+        rows=lambda n, t, v: rows.append((n, len(t))), stop=stop, until=(CONTROL.mode, mode))
+    assert error is None and not single
+    assert rows == [(1, CHUNK_STEPS), (CHUNK_STEPS + 1, 1)]
+    assert loop.n == CHUNK_STEPS + 1 and loop.signals[CONTROL.mode] != mode
+
+
+def test_the_steppers_load_their_compiled_steps_when_built():
+    """A node's first step has a deadline: building the vessel loads (on a first run
+    compiles) every whole step, so none is compiled or loaded inside a step."""
+    code = textwrap.dedent('''
+        from wavefoil_twin.core import (control_kernel, foil_kernel, hull_kernel, pto_kernel,
+                                        wave_kernel)
+        from wavefoil_twin.sim.config import load_config
+        from wavefoil_twin.sim.model import build_vessel
+        kernels = (wave_kernel, hull_kernel, foil_kernel, pto_kernel, control_kernel)
+        assert not any(k.whole_step.signatures for k in kernels)
+        build_vessel(load_config('fleur'))
+        print([len(k.whole_step.signatures) for k in kernels])
+    ''')
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         timeout=300, stdin=subprocess.DEVNULL,
+                         env={**os.environ, 'PYTHONPATH': str(ROOT)})
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.split()[-5:] == ['[1,', '1,', '1,', '1,', '1]']

@@ -39,6 +39,7 @@ import numpy as np
 from wavefoil_twin.core import control_kernel as ck
 from wavefoil_twin.core.control_kernel import MAX_RUDDER_RAD, MODES
 from wavefoil_twin.core.signals import CONTROL, HELM, HULL
+from wavefoil_twin.core.stepper import load_kernel
 from wavefoil_twin.errors import TwinConfigError, is_number
 
 __all__ = ['MODES', 'ControlParams', 'ControlStepper', 'mode_code', 'mode_name',
@@ -168,6 +169,8 @@ class ControlStepper:
         self._inputs = np.zeros(len(self.input_signals))
         self._outputs = np.zeros(len(self.output_signals))
         self._timeline: list[tuple[float, str]] = [(0.0, self.mode)]
+        load_kernel(ck.whole_step, self._args, len(self.input_signals),
+                    len(self.output_signals))
 
     @property
     def mode_timeline(self) -> list[tuple[float, str]]:

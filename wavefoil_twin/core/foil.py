@@ -75,6 +75,7 @@ from wavefoil_twin.core.foil_kernel import (
     ventilation_depth_weight,
     wetted_fraction,
 )
+from wavefoil_twin.core.stepper import load_kernel
 from wavefoil_twin.core.theodorsen import TheodorsenTable
 from wavefoil_twin.errors import TwinConfigError
 
@@ -323,6 +324,8 @@ class FoilStepper:
             lift_on_chord=float(params.lift_direction == 'chord'), pitch_rigid=float(rigid),
             substeps=1.0)
         self.substeps = substeps
+        load_kernel(foil_kernel.whole_step, self._args, len(self.input_signals),
+                    len(self.output_signals))
 
     @property
     def substeps(self) -> int:

@@ -51,6 +51,7 @@ from wavefoil_twin.core.environment import GRAVITY_M_S2, WATER_DENSITY_KG_M3
 from wavefoil_twin.core.frames import exact_cos_sin
 from wavefoil_twin.core.resistance import ResistanceParams, calm_water_resistance_n
 from wavefoil_twin.core.signals import CONTROL, HULL, names_of
+from wavefoil_twin.core.stepper import load_kernel
 from wavefoil_twin.core.strip_theory import Excitation, StripTheory
 from wavefoil_twin.core.theodorsen import TheodorsenTable
 from wavefoil_twin.core.wave_drift import mean_drift, reflection_squared
@@ -334,15 +335,11 @@ class HullStepper:
         return None if self._fade is not None else ('hull', self._args)
 
     def _load_kernels(self) -> None:
-        """Load (on the first run compile) the whole step's kernel with the argument types of
-        this hull, at build time rather than in a node's first step callback. Nothing of the
-        state moves (copies of the state arrays; the buffers are rewritten every step)."""
-        args = list(self._args)
-        for i in range(hull_kernel.K):
-            args[i] = args[i].copy()
-        args = tuple(args)
-        hull_kernel.whole_step_ready(args)
-        hull_kernel.whole_step(0.0, 1.0e-3, self._inputs.copy(), self._out.copy(), args)
+        """Load the whole step's kernel and its readiness test at build time
+        (``stepper.load_kernel``)."""
+        hull_kernel.whole_step_ready(self._args)
+        load_kernel(hull_kernel.whole_step, self._args, len(self.input_signals),
+                    len(self.output_signals))
 
     def _build_excitation(self, sea: SeaState, yaw_rad: float | None = None) -> None:
         """The excitation of ``sea`` on heading ``yaw_rad`` (default: the present yaw); the

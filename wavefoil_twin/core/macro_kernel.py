@@ -21,7 +21,7 @@ from wavefoil_twin.core import control_kernel, foil_kernel, hull_kernel, pto_ker
 from wavefoil_twin.core.jit_kernel import kernel
 
 WAVE, HULL, FOIL, PTO, CONTROL = range(5)      # core/stepper.COMPILED_KINDS' order
-DONE, FAILED, NEEDS_PYTHON = range(3)          # how ``advance`` ended
+DONE, FAILED, NEEDS_PYTHON, LEFT = range(4)    # how ``advance`` ended
 
 
 @kernel
@@ -62,16 +62,19 @@ def _ready(kinds, slots, hull):
 
 @kernel
 def advance(n_first, n_steps, dt_s, signals, new, kinds, slots, in_index, out_index, ins, outs,
-            optional, wave, hull, foil, pto, control, times, rows):
+            optional, wave, hull, foil, pto, control, watch, watched, times, rows):
     """Macro steps ``n_first`` ... ``n_first + n_steps - 1``, step n advancing from
     t = (n - 1) dt_s [s] to n dt_s.
 
     ``signals`` (the signal vector after step n_first - 1) is updated in place after each
     step; ``times[i]``, ``rows[i]`` get the time [s] and the signal vector after the i-th.
+    ``watch`` >= 0: the steps end after the first whose signal ``watch`` is not ``watched``
+    (a mission's helm moving on to the next leg).
 
-    Returns (steps completed, ``DONE``, ``FAILED`` or ``NEEDS_PYTHON``): FAILED leaves the
-    failed step's outputs in ``new`` (``signals`` stays the last good step's); NEEDS_PYTHON
-    stops before a step a stepper must take in Python.
+    Returns (steps completed, ``DONE``, ``FAILED``, ``NEEDS_PYTHON`` or ``LEFT``): FAILED
+    leaves the failed step's outputs in ``new`` (``signals`` stays the last good step's);
+    NEEDS_PYTHON stops before a step a stepper must take in Python; LEFT after the step whose
+    watched signal left its value.
     """
     n_steppers = kinds.shape[0]
     for i in range(n_steps):
@@ -92,4 +95,6 @@ def advance(n_first, n_steps, dt_s, signals, new, kinds, slots, in_index, out_in
         signals[:] = new
         times[i] = n * dt_s
         rows[i, :] = signals
+        if watch >= 0 and signals[watch] != watched:
+            return i + 1, LEFT
     return n_steps, DONE

@@ -73,7 +73,7 @@ import numpy as np
 
 from wavefoil_twin.core import pto_kernel
 from wavefoil_twin.core.signals import CONTROL
-from wavefoil_twin.core.stepper import check_finite
+from wavefoil_twin.core.stepper import check_finite, load_kernel
 from wavefoil_twin.errors import TwinConfigError
 
 FOIL_IDS = ('fwd', 'aft')
@@ -328,6 +328,8 @@ class PtoStepper:
         self._args = (self._state, self._held, self._generator, substeps)
         self._inputs = np.zeros(len(self.input_signals))
         self._outputs = np.zeros(len(self.output_signals))
+        load_kernel(pto_kernel.whole_step, self._args, len(self.input_signals),
+                    len(self.output_signals))
 
     @property
     def substeps_used(self) -> int:

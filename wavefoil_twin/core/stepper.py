@@ -28,6 +28,8 @@ from __future__ import annotations
 import math
 from typing import Callable, Collection, Mapping, Protocol, Sequence
 
+import numpy as np
+
 from wavefoil_twin.errors import IntegrationError
 
 # the steppers with a compiled whole step (module docstring), by their kernel modules' names
@@ -47,6 +49,17 @@ class Stepper(Protocol):
 
     def step(self, t_s: float, dt_s: float, inputs: Mapping[str, float]) -> dict[str, float]:
         """Advance from ``t_s`` to ``t_s + dt_s`` with ``inputs`` (outputs of step n-1) held."""
+
+
+def load_kernel(whole_step, args: tuple, n_inputs: int, n_outputs: int) -> None:
+    """Load ``whole_step`` for the types of ``args`` (compiling it on the first run) when the
+    stepper is built, not in its first step, where a node has a step deadline: one call on
+    copies of ``args``' arrays and zero inputs, so the stepper's state does not move."""
+    scratch = tuple(a.copy() if isinstance(a, np.ndarray) else a for a in args)
+    try:
+        whole_step(0.0, 1.0e-3, np.zeros(n_inputs), np.zeros(n_outputs), scratch)
+    except (ArithmeticError, ValueError):       # zero inputs may divide by zero: loaded anyway
+        pass
 
 
 def rk4_step(rhs: Callable[[float, Sequence[float]], list[float]], t: float,

@@ -29,6 +29,7 @@ from wavefoil_twin.core import hull_kernel, sea_kernel, wave_kernel
 from wavefoil_twin.core.environment import GRAVITY_M_S2
 from wavefoil_twin.core.frames import exact_cos_sin
 from wavefoil_twin.core.spreading import component_offsets
+from wavefoil_twin.core.stepper import load_kernel
 from wavefoil_twin.errors import TwinConfigError
 
 G_M_S2 = GRAVITY_M_S2      # the deep-water dispersion relation's g
@@ -416,6 +417,8 @@ class WaveStepper:
         self._sea = sea
         self._args = self._sea_args(sea)
         self._fade: tuple[tuple, float, float] | None = None     # (old sea's args, t0, duration)
+        load_kernel(wave_kernel.whole_step, self._args, len(self.input_signals),
+                    len(self.output_signals))
 
     @property
     def sea(self) -> SeaState:

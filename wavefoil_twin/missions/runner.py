@@ -133,6 +133,13 @@ class _LegRows:
             self.leg.append(t, row)
             self.mission.append(t, row)
 
+    def rows(self, first: int, times: np.ndarray, values: np.ndarray) -> None:
+        """The steps ``first``, ``first + 1``, ... of a compiled run (``JacobiLoop.
+        advance_compiled``): the every-th as ``__call__`` takes them."""
+        take = slice((-first) % self.every, None, self.every)
+        self.leg.extend(times[take], values[take])
+        self.mission.extend(times[take], values[take])
+
     def taken(self) -> tuple[np.ndarray, np.ndarray]:
         return self.leg.arrays()
 
@@ -295,25 +302,30 @@ class MissionRunner:
         if follow and int(loop.signals[HELM.leg_index]) != leg.index:
             raise RuntimeError(f'leg {leg.index + 1} ({leg.name!r}) run out of order: the helm '
                                f'is on leg {int(loop.signals[HELM.leg_index]) + 1}')
-        ended = [False]
 
         def after_step(n: int, signals: dict) -> None:
             take(n, signals, dt)
-            if follow and signals[HELM.leg_index] != leg.index:
-                ended[0] = True
             if progress is not None and n % PROGRESS_EVERY == 0:
                 progress(n * dt, label)
+
+        def after_steps(first: int, times: np.ndarray, values: np.ndarray) -> None:
+            take.rows(first, times, values)
+            last = (first + len(times) - 1) // PROGRESS_EVERY * PROGRESS_EVERY
+            if progress is not None and last >= first:
+                progress(last * dt, label)
 
         error = interrupt = None
         try:
             self.apply_leg(leg, t0)
-            error = loop.advance(n_steps, after_step=after_step,
-                                 stop=lambda: flag.is_set() or ended[0])
+            error = loop.advance_compiled(
+                n_steps, self._names, row=after_step, rows=after_steps, stop=flag.is_set,
+                until=(HELM.leg_index, float(leg.index)) if follow else None)
         except KeyboardInterrupt as exc:      # from a stepper, or outside the main thread
             interrupt = exc
         interrupt = interrupt or flag.exception()
-        done = error is None and (ended[0] if follow else loop.n == first + n_steps - 1)
-        if follow and error is None and interrupt is None and not ended[0]:
+        ended = follow and loop.signals[HELM.leg_index] != leg.index
+        done = error is None and (ended if follow else loop.n == first + n_steps - 1)
+        if follow and error is None and interrupt is None and not ended:
             error = (f'internal error (a bug): the helm did not end leg {leg.index + 1} at '
                      f'its time limit ({n_steps} steps)')
         if error is not None:

@@ -17,7 +17,7 @@ import numpy as np
 from wavefoil_twin.core.stepper import Stepper, check_outputs
 from wavefoil_twin.errors import IntegrationError, TwinConfigError
 from wavefoil_twin.sim.config import check_run_settings
-from wavefoil_twin.sim.fused import CHUNK_STEPS, DONE, FAILED, FusedSteps
+from wavefoil_twin.sim.fused import CHUNK_STEPS, DONE, FAILED, LEFT, FusedSteps
 
 INTERRUPTED = 'interrupted'      # the error of a run that stop() ended early
 # Rows a run keeps in memory before thinning (RowStore): 2**19 rows of ~111 signals are ~0.47 GB;
@@ -304,38 +304,46 @@ class JacobiLoop:
 
     def advance_compiled(self, n_steps: int, names: Sequence[str], *,
                          row: Callable[[int, dict], None],
-                         rows: Callable[[np.ndarray, np.ndarray], None],
-                         stop: Callable[[], bool] | None = None) -> str | None:
+                         rows: Callable[[int, np.ndarray, np.ndarray], None],
+                         stop: Callable[[], bool] | None = None,
+                         until: tuple[str, float] | None = None) -> str | None:
         """``advance`` without a hook before the steps, in runs of up to ``CHUNK_STEPS``
         steps through the compiled path (sim/fused.py) while every stepper's step is
         compiled, one Python step at a time otherwise: the same doubles either way.
 
-        ``rows(times, values)`` gets each compiled run's rows (signals in ``names`` order),
-        ``row(n, signals)`` each Python step's signals; ``stop()`` is asked between runs.
+        ``rows(n, times, values)`` gets each compiled run's rows from step n on (signals in
+        ``names`` order), ``row(n, signals)`` each Python step's signals; ``stop()`` is asked
+        between runs. ``until`` = (signal, value): the steps end after the first whose signal
+        is not the value.
         """
         fused = FusedSteps.of(self.steppers, names)
         end = self.n + n_steps
+
+        def halt() -> bool:
+            return (stop is not None and stop()) or \
+                (until is not None and self.signals[until[0]] != until[1])
         times, values = np.empty(CHUNK_STEPS), np.empty((CHUNK_STEPS, len(names)))
         while self.n < end:
-            if stop is not None and stop():
+            if halt():
                 return None
             chunk = min(end, (self.n // CHUNK_STEPS + 1) * CHUNK_STEPS) - self.n
             args = fused.args() if fused is not None else None
             done = status = 0
             if args is not None:
                 vector = np.array([self.signals[name] for name in names])
-                done, status = fused.advance(args, self.n + 1, chunk, self.dt_s, vector,
-                                             times, values)
+                first = self.n + 1
+                done, status = fused.advance(args, first, chunk, self.dt_s, vector, times,
+                                             values, until)
                 if done:
                     self.signals = dict(zip(names, vector.tolist()))
                     self.n += done
-                    rows(times[:done], values[:done])
+                    rows(first, times[:done], values[:done])
                 if status == FAILED:
                     return _failure(self.steppers, self.n * self.dt_s + self.dt_s,
                                     fused.failed_outputs())
-                if status == DONE:
+                if status in (DONE, LEFT):
                     continue
-            error = self.advance(1 if args is not None else chunk, after_step=row, stop=stop)
+            error = self.advance(1 if args is not None else chunk, after_step=row, stop=halt)
             if error is not None:
                 return error
         return None
@@ -407,7 +415,7 @@ def run(steppers: Sequence[Stepper], duration_s: float, dt_s: float, *,
         if progress is not None and n % CHUNK_STEPS == 0:
             progress(t)
 
-    def record_rows(times: np.ndarray, rows: np.ndarray) -> None:
+    def record_rows(first: int, times: np.ndarray, rows: np.ndarray) -> None:
         store.extend(times, rows)
         if sink is not None:
             for t, row in zip(times.tolist(), rows.tolist()):

@@ -15,7 +15,8 @@ from wavefoil_twin.core import macro_kernel
 from wavefoil_twin.core.stepper import COMPILED_KINDS, Stepper
 
 CHUNK_STEPS = 500               # macro steps per call: the engine's progress interval
-DONE, FAILED, NEEDS_PYTHON = macro_kernel.DONE, macro_kernel.FAILED, macro_kernel.NEEDS_PYTHON
+DONE, FAILED, NEEDS_PYTHON, LEFT = (macro_kernel.DONE, macro_kernel.FAILED,
+                                    macro_kernel.NEEDS_PYTHON, macro_kernel.LEFT)
 
 
 class FusedSteps:
@@ -65,13 +66,17 @@ class FusedSteps:
         return kinds, slots, tuple(tuple(group) for group in by_kind)
 
     def advance(self, args: tuple, n_first: int, n_steps: int, dt_s: float,
-                signals: np.ndarray, times: np.ndarray, rows: np.ndarray) -> tuple[int, int]:
-        """``macro_kernel.advance`` from step ``n_first``: (steps done, how it ended)."""
+                signals: np.ndarray, times: np.ndarray, rows: np.ndarray,
+                until: tuple[str, float] | None = None) -> tuple[int, int]:
+        """``macro_kernel.advance`` from step ``n_first``: (steps done, how it ended);
+        ``until`` = (signal, value): end after the step where the signal leaves the value."""
         kinds, slots, (wave, hull, foil, pto, control) = args
+        watch, watched = (-1, 0.0) if until is None else (self.names.index(until[0]),
+                                                         float(until[1]))
         done, status = macro_kernel.advance(
             n_first, n_steps, dt_s, signals, self._new, kinds, slots, self.in_index,
             self.out_index, self.ins, self.outs, self.optional, wave, hull, foil, pto, control,
-            times, rows)
+            watch, watched, times, rows)
         return int(done), int(status)
 
     def failed_outputs(self) -> list[dict[str, float]]:
