@@ -9,9 +9,10 @@ them (``finite``: stepper.check_finite's rule) and keeps the new vector as the s
 
 Arguments, per stepper ``s`` in the engine's order: ``kinds[s]`` the index of its kind in
 core/stepper.COMPILED_KINDS, ``slots[s]`` its place among the steppers of that kind (the
-tuples ``wave`` ... ``control`` hold their ``args``), ``in_index[s]`` / ``out_index[s]`` the
-positions of its input and output signals in the signal vector, ``ins[s]`` / ``outs[s]`` its
-input and output buffers. ``optional[k]``: whether signal ``k`` may be NaN (absent).
+tuples ``wave`` ... ``control`` hold their ``args``, None for a kind no stepper has),
+``in_index[s]`` / ``out_index[s]`` the positions of its input and output signals in the
+signal vector, ``ins[s]`` / ``outs[s]`` its input and output buffers. ``optional[k]``:
+whether signal ``k`` may be NaN (absent).
 """
 from __future__ import annotations
 
@@ -37,16 +38,21 @@ def finite(values, optional):
 
 @kernel
 def _whole_step(kind, slot, t_s, dt_s, inputs, outputs, wave, hull, foil, pto, control):
-    """One stepper's step: its kind's ``whole_step`` with its ``args``."""
+    """One stepper's step: its kind's ``whole_step`` with its ``args``. A kind no stepper has
+    comes as None, and numba drops its branch (so its args need no type)."""
     if kind == WAVE:
-        wave_kernel.whole_step(t_s, dt_s, inputs, outputs, wave[slot])
+        if wave is not None:
+            wave_kernel.whole_step(t_s, dt_s, inputs, outputs, wave[slot])
     elif kind == HULL:
-        hull_kernel.whole_step(t_s, dt_s, inputs, outputs, hull[slot])
+        if hull is not None:
+            hull_kernel.whole_step(t_s, dt_s, inputs, outputs, hull[slot])
     elif kind == FOIL:
-        foil_kernel.whole_step(t_s, dt_s, inputs, outputs, foil[slot])
+        if foil is not None:
+            foil_kernel.whole_step(t_s, dt_s, inputs, outputs, foil[slot])
     elif kind == PTO:
-        pto_kernel.whole_step(t_s, dt_s, inputs, outputs, pto[slot])
-    else:
+        if pto is not None:
+            pto_kernel.whole_step(t_s, dt_s, inputs, outputs, pto[slot])
+    elif control is not None:
         control_kernel.whole_step(t_s, dt_s, inputs, outputs, control[slot])
 
 
@@ -54,6 +60,8 @@ def _whole_step(kind, slot, t_s, dt_s, inputs, outputs, wave, hull, foil, pto, c
 def _ready(kinds, slots, hull):
     """Whether no stepper needs Python for the next step (a hull whose excitation must be
     rebuilt for its new heading does: hull_kernel.whole_step_ready)."""
+    if hull is None:
+        return True
     for s in range(kinds.shape[0]):
         if kinds[s] == HULL and not hull_kernel.whole_step_ready(hull[slots[s]]):
             return False

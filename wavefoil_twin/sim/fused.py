@@ -48,9 +48,8 @@ class FusedSteps:
         return cls(steppers, names)
 
     def args(self) -> tuple | None:
-        """(kinds, slots, the args of each kind) for the next steps, or None while some
-        stepper needs Python or a kind has no stepper (the kernel takes every kind's
-        tuple)."""
+        """(kinds, slots, the args of each kind, None for a kind no stepper has) for the
+        next steps, or None while some stepper needs Python."""
         by_kind: list[list] = [[] for _ in COMPILED_KINDS]
         slots = np.empty(len(self.steppers), dtype=np.int64)
         kinds = np.empty(len(self.steppers), dtype=np.int64)
@@ -61,9 +60,7 @@ class FusedSteps:
             kind = COMPILED_KINDS.index(step[0])
             kinds[i], slots[i] = kind, len(by_kind[kind])
             by_kind[kind].append(step[1])
-        if not all(by_kind):
-            return None
-        return kinds, slots, tuple(tuple(group) for group in by_kind)
+        return kinds, slots, tuple(tuple(group) if group else None for group in by_kind)
 
     def advance(self, args: tuple, n_first: int, n_steps: int, dt_s: float,
                 signals: np.ndarray, times: np.ndarray, rows: np.ndarray,
