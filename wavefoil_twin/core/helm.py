@@ -58,33 +58,32 @@ the mission switches at the same step; ``HelmStepper.leg_log`` records (leg, ste
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass, field
 from typing import Sequence
 
+import numpy as np
+
+from wavefoil_twin.core import helm_kernel as hk
 from wavefoil_twin.core.geodesy import GeoOrigin, enu_from_geodetic
+from wavefoil_twin.core.helm_kernel import wrap_angle
 from wavefoil_twin.core.signals import HELM, HULL
+from wavefoil_twin.core.stepper import COMPILED_KINDS
 from wavefoil_twin.errors import TwinConfigError, is_number, shown
 
 STATION_METHODS = ('circle', 'hold', 'auto')
 LEG_KINDS = ('timed', 'goto', 'route', 'station_keep')
 # HELM.station_method codes: which method steers now
 STATION_CODES = {'none': 0.0, 'circle': 1.0, 'hold': 2.0}
-# why a plan leg ended (HelmStepper.leg_log)
+# why a plan leg ended (HelmStepper.leg_log), in helm_kernel's reason codes' order
 ARRIVED, KEPT, TIME_LIMIT, DURATION = 'arrived', 'kept', 'time limit', 'duration'
-TWO_PI = 2.0 * math.pi
-MIN_DRIFT_M_S = 0.05        # auto: no hold against a drift below this [m/s]
-__all__ = ['STATION_METHODS', 'LEG_KINDS', 'HelmParams', 'PlanLeg', 'HeadingPid',
+LEG_END_REASONS = (ARRIVED, KEPT, TIME_LIMIT, DURATION)
+# the station methods a leg or a command asks, as helm_kernel codes them
+_METHOD_CODES = {'circle': hk.CIRCLE, 'hold': hk.HOLD, 'auto': hk.AUTO}
+# the engine's fused loop calls helm_kernel.whole_step once its kinds include the helm's
+_FUSED_KIND = 'helm' in COMPILED_KINDS
+__all__ = ['STATION_METHODS', 'LEG_KINDS', 'LEG_END_REASONS', 'HelmParams', 'PlanLeg',
            'HelmStepper', 'wrap_angle', 'los_course', 'circle_course', 'station_code_name']
-
-
-def wrap_angle(angle_rad: float) -> float:
-    """An angle [rad] wrapped to (-pi, pi]."""
-    a = math.fmod(angle_rad, TWO_PI)
-    if a > math.pi:
-        a -= TWO_PI
-    elif a <= -math.pi:
-        a += TWO_PI
-    return a
 
 
 def station_code_name(code: float) -> str:
@@ -210,55 +209,10 @@ class PlanLeg:
                 raise TwinConfigError(f'plan leg {key} must be finite, got {shown(value)}')
 
 
-class HeadingPid:
-    """Heading hold: PID on the wrapped error, derivative on the measured yaw rate, angle and
-    rate limited, conditional integration (anti-windup)."""
-
-    def __init__(self, p: HelmParams):
-        self.p = p
-        self.integral = 0.0              # the integral term [rad of rudder]
-        self.command = 0.0               # the last rudder command [rad]
-
-    def reset(self, command_rad: float) -> None:
-        """Start afresh from a rudder at ``command_rad`` (after an override or no steering)."""
-        self.integral = 0.0
-        self.command = command_rad
-
-    def rudder(self, error_rad: float, yaw_rate_rad_s: float, dt_s: float,
-               rate_ref_rad_s: float = 0.0) -> float:
-        """The rudder command [rad] for heading error ``error_rad`` (already wrapped), the
-        measured yaw rate and the setpoint's own steady rate ``rate_ref_rad_s`` (a turn the
-        guidance asks for, U/R on a station circle; 0 on a heading or a straight track)."""
-        p = self.p
-        base = (p.heading_kp_rad_per_rad * error_rad
-                - p.heading_kd_s * (yaw_rate_rad_s - rate_ref_rad_s))
-        proposal = self.integral + p.heading_ki_per_s * error_rad * dt_s
-        unclipped = base + proposal
-        limit = p.max_rudder_rad
-        clipped = min(max(unclipped, -limit), limit)
-        # integrate only while the angle limit does not clip, or when the integration takes
-        # the command back (the rate limit is left out: the wave-frequency part of the yaw
-        # rate meets it briefly all the time, and would stop the integral for good)
-        if clipped == unclipped or (proposal - self.integral) * (unclipped - clipped) < 0.0:
-            self.integral = proposal
-        self.command = self._limit(base + self.integral, dt_s)
-        return self.command
-
-    def _limit(self, wanted: float, dt_s: float) -> float:
-        p = self.p
-        target = min(max(wanted, -p.max_rudder_rad), p.max_rudder_rad)
-        step = p.max_rudder_rate_rad_s * dt_s
-        return self.command + min(max(target - self.command, -step), step)
-
-    def hold(self, command_rad: float, dt_s: float) -> float:
-        """Follow an override ``command_rad`` within the limits; the integral rests."""
-        self.command = self._limit(command_rad, dt_s)
-        return self.command
-
-
 def los_course(pos: tuple[float, float], a: tuple[float, float], b: tuple[float, float],
                lookahead_m: float) -> tuple[float, float, float, float]:
-    """Fossen's lookahead LOS on the segment a -> b.
+    """Fossen's lookahead LOS on the segment a -> b (helm_kernel.los_course, points as
+    (east, north) [m]).
 
     Returns
     -------
@@ -266,48 +220,23 @@ def los_course(pos: tuple[float, float], a: tuple[float, float], b: tuple[float,
     segment length [m]). A degenerate segment (a == b), or a vessel beyond b, steers
     straight at b.
     """
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    length = math.hypot(dx, dy)
-    if length < 1e-9:
-        return math.atan2(b[1] - pos[1], b[0] - pos[0]), 0.0, 0.0, 0.0
-    alpha = math.atan2(dy, dx)
-    c, s = dx / length, dy / length
-    rx, ry = pos[0] - a[0], pos[1] - a[1]
-    along = rx * c + ry * s
-    cross = -rx * s + ry * c
-    if along > length:              # beyond b (missed it): turn back to it, not along the line
-        return math.atan2(b[1] - pos[1], b[0] - pos[0]), cross, along, length
-    return wrap_angle(alpha + math.atan2(-cross, lookahead_m)), cross, along, length
+    return hk.los_course(pos[0], pos[1], a[0], a[1], b[0], b[1], lookahead_m)
 
 
 def circle_course(pos: tuple[float, float], centre: tuple[float, float], radius_m: float,
                   lookahead_m: float) -> tuple[float, float]:
-    """LOS on the circle of ``radius_m`` about ``centre``, counter-clockwise.
+    """LOS on the circle of ``radius_m`` about ``centre``, counter-clockwise
+    (helm_kernel.circle_course).
 
     Returns (chi_d [rad], radial error d - R [m, + outside]).
     """
-    rx, ry = pos[0] - centre[0], pos[1] - centre[1]
-    theta = math.atan2(ry, rx)
-    error = math.hypot(rx, ry) - radius_m
-    return wrap_angle(theta + 0.5 * math.pi + math.atan2(error, lookahead_m)), error
+    return hk.circle_course(pos[0], pos[1], centre[0], centre[1], radius_m, lookahead_m)
 
 
-@dataclass
-class _Target:
-    """What the helm steers by in a step: a heading, a path, a station or a rudder."""
-
-    heading_rad: float | None = None
-    rudder_rad: float | None = None
-    path: tuple[tuple[float, float], tuple[float, float]] | None = None
-    station: tuple[float, float] | None = None
-    station_radius_m: float = 0.0
-    station_method: str = 'circle'
-    waves_from_yaw_rad: float = math.pi
-
-
-@dataclass
+@dataclass(frozen=True)
 class _Outside:
-    """The outside commands in force (None: none of that kind)."""
+    """The outside commands in force (None: none of that kind), as ``HelmStepper.outside``
+    reads them from the helm's state."""
 
     heading_rad: float | None = None
     rudder_angle_rad: float | None = None
@@ -317,25 +246,67 @@ class _Outside:
     station_point_m: tuple[float, float] | None = None  # 'here' of a station command
     since_steps: int = 0                                 # steps since the last command
 
-    def any(self) -> bool:
-        return any(v is not None for v in (self.heading_rad, self.rudder_angle_rad,
-                                           self.goal_m, self.station_method))
+
+def _nan_as_none(value: float) -> float | None:
+    return None if value != value else float(value)
 
 
-@dataclass
-class _Station:
-    """State of one stretch of station keeping (a leg's, or an outside command's)."""
+def _point(state, flag: int | None, east: int) -> tuple[float, float] | None:
+    """The point (east, north) [m] at ``state[east]``, ``state[east + 1]``; None when its
+    ``flag`` is 0 (or, without a flag, when it is NaN)."""
+    if (state[flag] == 0.0) if flag is not None else state[east] != state[east]:
+        return None
+    return float(state[east]), float(state[east + 1])
 
-    method: str = 'circle'               # the method asked
-    steering: str = 'circle'             # the one in use (auto: hold or circle)
-    inside: bool = False                 # reached the radius once
-    inside_steps: int = 0
-    outside_steps: int = 0               # auto: consecutive steps outside while holding
-    decided: bool = False                # auto: picked at the first step inside
+
+def _plan_tables(plan: Sequence[PlanLeg], p: HelmParams) -> tuple[np.ndarray, np.ndarray]:
+    """The plan as helm_kernel's tables: legs (helm_kernel.LEG_COLUMNS), waypoints (east,
+    north) [m]; a leg's missing radii, method and waves are the params'."""
+    legs = np.zeros((len(plan), hk.LEG_COLUMNS))
+    points = [pt for leg in plan for pt in leg.waypoints_m]
+    waypoints = np.array(points, dtype=float).reshape(len(points), 2)
+    first = 0
+    for row, leg in zip(legs, plan):
+        row[hk.LEG_KIND] = LEG_KINDS.index(leg.kind)
+        row[hk.LEG_MAX_STEPS] = leg.max_steps
+        row[hk.LEG_KEEP_STEPS] = max(leg.station_steps, 1)
+        row[hk.LEG_ACCEPTANCE_M] = leg.acceptance_radius_m or p.acceptance_radius_m
+        row[hk.LEG_RADIUS_M] = leg.station_radius_m or p.station_radius_m
+        row[hk.LEG_METHOD] = _METHOD_CODES[leg.station_method or p.station_method]
+        row[hk.LEG_HEADING] = math.nan if leg.heading_rad is None else leg.heading_rad
+        row[hk.LEG_WAVES_FROM] = (leg.waves_from_yaw_rad if leg.waves_from_yaw_rad is not None
+                                  else p.waves_from_yaw_rad)
+        row[hk.LEG_FIRST_POINT], row[hk.LEG_POINTS] = first, len(leg.waypoints_m)
+        first += len(leg.waypoints_m)
+    return legs, waypoints
+
+
+def _constants(p: HelmParams) -> tuple[float, ...]:
+    """helm_kernel's constants (its CONSTANTS_SIZE floats) of ``p``."""
+    k = [0.0] * hk.CONSTANTS_SIZE
+    k[hk.KP], k[hk.KI], k[hk.KD] = (p.heading_kp_rad_per_rad, p.heading_ki_per_s,
+                                    p.heading_kd_s)
+    k[hk.MAX_RUDDER], k[hk.MAX_RUDDER_RATE] = p.max_rudder_rad, p.max_rudder_rate_rad_s
+    k[hk.LOOKAHEAD] = p.lookahead_m
+    k[hk.STATION_RADIUS] = p.station_radius_m
+    k[hk.STATION_METHOD_ASKED] = _METHOD_CODES[p.station_method]
+    k[hk.ORBIT_FRACTION] = p.orbit_fraction
+    k[hk.DRIFT_CORRECTION] = 1.0 if p.drift_correction else 0.0
+    k[hk.COURSE_FILTER_S] = p.course_filter_s
+    k[hk.MAX_CRAB] = math.radians(p.max_crab_deg)
+    k[hk.HOLD_KP], k[hk.HOLD_MAX_SPEED] = p.hold_kp_m_s_per_m, p.hold_max_speed_m_s
+    k[hk.AUTO_RATIO], k[hk.AUTO_PATIENCE_S] = p.auto_min_drift_ratio, p.auto_patience_s
+    k[hk.WAVES_FROM] = p.waves_from_yaw_rad
+    k[hk.WATCHDOG] = 0.0 if p.command_timeout_s is None else 1.0
+    k[hk.COMMAND_TIMEOUT_S] = 0.0 if p.command_timeout_s is None else p.command_timeout_s
+    return tuple(float(v) for v in k)
 
 
 class HelmStepper:
     """Stepper 'helm': follows a plan of legs and outside commands; outputs the HELM signals.
+
+    The step is the compiled core/helm_kernel.whole_step over the helm's state array, the
+    plan's tables and the logs; ``command`` writes the state between steps.
 
     Parameters
     ----------
@@ -361,37 +332,127 @@ class HelmStepper:
         if not (is_number(dt_s, finite=True) and dt_s > 0.0):
             raise TwinConfigError(f'helm: dt_s must be > 0 s, got {shown(dt_s)}')
         self.p = params
-        self.plan = tuple(plan)
-        for leg in self.plan:
+        self._plan = tuple(plan)
+        for leg in self._plan:
             if not isinstance(leg, PlanLeg):
                 raise TwinConfigError(f'helm: a plan holds PlanLeg entries, got {shown(leg)}')
-        self.dt_s = dt_s
-        self.pid = HeadingPid(params)
-        self.leg = 0                             # the leg in force
-        self.leg_steps = 0                       # steps done in it
-        self.leg_start_m: tuple[float, float] | None = None
-        self.waypoint = 0                        # active waypoint of a route
-        self.leg_log: list[tuple[int, int, str]] = []
-        self.station_log: list[tuple[int, int, str]] = []   # (leg or -1, step, method used)
-        self.fallbacks = 0
-        self.outside = _Outside()
-        self._pending: dict = {}
-        self._station = _Station()
-        self._station_key: object = None         # which stretch _station belongs to
-        self._steering = False                   # the last step's rudder came from the helm
-        self._n = 0
-        self._pos = (0.0, 0.0)
-        self._current: list[float] | None = None    # low-passed ground - water velocity
-        self._speed = 0.0                            # low-passed surge speed [m/s]
-        self._sway = 0.0                             # low-passed sway speed [m/s]
-        self._rate_ref = 0.0                         # yaw rate the guidance asks [rad/s]
+        s = self._state = np.zeros(hk.STATE_SIZE)
+        s[hk.DT] = dt_s
+        s[hk.STATION_KEY] = math.nan                 # no stretch of station keeping yet
+        s[hk.STATION_METHOD] = s[hk.STATION_STEERING] = hk.CIRCLE
+        for i in (hk.OUT_HEADING, hk.OUT_RUDDER, hk.OUT_GOAL_E, hk.OUT_GOAL_N):
+            s[i] = math.nan
+        hk.clear_new_commands(s)
+        self._legs, self._waypoints = _plan_tables(self._plan, params)
+        self._leg_log = np.zeros((len(self._plan), 3))
+        self._station_log = np.zeros((0, 3))
+        self._constants = _constants(params)
+        self._make_room_in_station_log()
+        self._pick_inputs = operator.itemgetter(*self.input_signals)
+        self._inputs = np.zeros(len(self.input_signals))
+        self._outputs = np.zeros(len(self.output_signals))
+
+    def _make_room_in_station_log(self) -> None:
+        """Grow the station log to hold what can come before Python's next command: two rows
+        (the method picked, auto's turn to circle) for the stretch under way, an outside
+        command's, the leg's after a fallback and every leg still to come."""
+        s = self._state
+        rows = int(s[hk.STATION_LOG_ROWS])
+        need = rows + 2 * (3 + len(self._plan) - int(s[hk.LEG]))
+        if need > self._station_log.shape[0]:
+            grown = np.zeros((max(need, 2 * self._station_log.shape[0]), 3))
+            grown[:rows] = self._station_log[:rows]
+            self._station_log = grown
+        self._args = (s, self._legs, self._waypoints, self._leg_log, self._station_log,
+                      self._constants)
+
+    # -- what others read ---------------------------------------------------------------------
+    @property
+    def plan(self) -> tuple[PlanLeg, ...]:
+        """The legs in order."""
+        return self._plan
+
+    @property
+    def dt_s(self) -> float:
+        """The step the watchdog and auto patience count [s] (the last step's)."""
+        return float(self._state[hk.DT])
+
+    @property
+    def leg(self) -> int:
+        """The leg in force (len(plan): the plan is done)."""
+        return int(self._state[hk.LEG])
+
+    @property
+    def leg_steps(self) -> int:
+        """Steps done in the leg in force."""
+        return int(self._state[hk.LEG_STEPS])
+
+    @property
+    def leg_start_m(self) -> tuple[float, float] | None:
+        """Where the vessel was (east, north) [m] at the leg's first step (None: before it)."""
+        return _point(self._state, hk.LEG_START_SET, hk.LEG_START_E)
+
+    @property
+    def waypoint(self) -> int:
+        """The active waypoint of a route."""
+        return int(self._state[hk.WAYPOINT])
+
+    @property
+    def fallbacks(self) -> int:
+        """Times the watchdog returned to the plan."""
+        return int(self._state[hk.FALLBACKS])
+
+    @property
+    def integral(self) -> float:
+        """The heading loop's integral term [rad of rudder]."""
+        return float(self._state[hk.INTEGRAL])
+
+    @property
+    def leg_log(self) -> list[tuple[int, int, str]]:
+        """(leg, step, reason) of every leg ended so far (ARRIVED, KEPT, ...)."""
+        rows = self._leg_log[:int(self._state[hk.LEG_LOG_ROWS])].tolist()
+        return [(int(leg), int(n), LEG_END_REASONS[int(why)]) for leg, n, why in rows]
+
+    @property
+    def station_log(self) -> list[tuple[int, int, str]]:
+        """(leg or -1 for an outside command's station, step, method) of every method picked
+        to keep station with."""
+        rows = self._station_log[:int(self._state[hk.STATION_LOG_ROWS])].tolist()
+        return [(int(leg), int(n), station_code_name(code)) for leg, n, code in rows]
+
+    @property
+    def outside(self) -> _Outside:
+        """The outside commands in force."""
+        s = self._state
+        method = s[hk.OUT_METHOD]
+        return _Outside(heading_rad=_nan_as_none(s[hk.OUT_HEADING]),
+                       rudder_angle_rad=_nan_as_none(s[hk.OUT_RUDDER]),
+                       goal_m=_point(s, None, hk.OUT_GOAL_E),
+                       goal_from_m=_point(s, hk.OUT_FROM_SET, hk.OUT_FROM_E),
+                       station_method=STATION_METHODS[int(method) - 1] if method else None,
+                       station_point_m=_point(s, hk.OUT_POINT_SET, hk.OUT_POINT_E),
+                       since_steps=int(s[hk.OUT_SINCE]))
 
     # -- outside commands ---------------------------------------------------------------
     def command(self, **commands) -> None:
         """Take outside commands (``checked_command``'s keywords); they apply from the next
         step. Invalid ones raise and change nothing. A heading or goal replaces a rudder
         override and the other way round."""
-        self._pending.update(self.checked_command(**commands))
+        new = self.checked_command(**commands)
+        if not new:
+            return
+        s = self._state
+        if 'heading_rad' in new:
+            s[hk.NEW_HEADING] = new['heading_rad']
+        if 'rudder_angle_rad' in new:
+            s[hk.NEW_RUDDER] = new['rudder_angle_rad']
+        if 'goal_m' in new:
+            s[hk.NEW_GOAL_E], s[hk.NEW_GOAL_N] = new['goal_m']
+        if 'station_method' in new:
+            s[hk.NEW_METHOD] = _METHOD_CODES[new['station_method']]
+        s[hk.NEW_ANY] = 1.0
+        self._make_room_in_station_log()
+
 
     def checked_command(self, *, heading_rad: float | None = None,
                         rudder_angle_rad: float | None = None,
@@ -435,78 +496,8 @@ class HelmStepper:
                                   ('rudder_angle_rad', rudder_angle_rad), ('goal_m', goal_m),
                                   ('station_method', station_method)) if v is not None}
 
-    def _apply_pending(self, pos: tuple[float, float]) -> None:
-        if not self._pending:
-            return
-        o, new = self.outside, self._pending
-        self._pending = {}
-        if 'rudder_angle_rad' in new:
-            o.rudder_angle_rad = new['rudder_angle_rad']
-            o.heading_rad = o.goal_m = o.station_method = None
-        if 'heading_rad' in new:
-            o.heading_rad, o.rudder_angle_rad = wrap_angle(new['heading_rad']), None
-            o.goal_m = o.station_method = None
-        # an autopilot may repeat its commands every step: the same goal keeps its track, the
-        # same station its point ('here' is where the vessel was when the station began)
-        if 'goal_m' in new:
-            if new['goal_m'] != o.goal_m:
-                o.goal_m, o.goal_from_m = new['goal_m'], pos
-                if o.station_method is not None:
-                    o.station_point_m = o.goal_m
-            o.heading_rad = o.rudder_angle_rad = None
-        if 'station_method' in new:
-            if o.station_method is None:
-                o.station_point_m = o.goal_m if o.goal_m is not None else pos
-            o.station_method = new['station_method']
-            o.heading_rad = o.rudder_angle_rad = None
-        o.since_steps = 0
-
-    def _watchdog(self) -> None:
-        """Drop stale outside commands after command_timeout_s (counted in steps)."""
-        o = self.outside
-        if not o.any() or self.p.command_timeout_s is None:
-            return
-        o.since_steps += 1
-        if o.since_steps > round(self.p.command_timeout_s / self.dt_s):
-            self.outside = _Outside()
-            self.fallbacks += 1
-
-    # -- what to steer by ------------------------------------------------------------------
-    def _outside_target(self, pos) -> _Target | None:
-        o, p = self.outside, self.p
-        if o.rudder_angle_rad is not None:
-            return _Target(rudder_rad=o.rudder_angle_rad)
-        if o.heading_rad is not None:
-            return _Target(heading_rad=o.heading_rad)
-        if o.station_method is not None or o.goal_m is not None:
-            point = o.goal_m if o.station_method is None else o.station_point_m
-            return _Target(path=(o.goal_from_m or pos, point), station=point,
-                           station_radius_m=p.station_radius_m,
-                           station_method=o.station_method or p.station_method,
-                           waves_from_yaw_rad=p.waves_from_yaw_rad)
-        return None
-
-    def _plan_target(self, pos) -> _Target | None:
-        if self.leg >= len(self.plan):
-            return None
-        leg, p = self.plan[self.leg], self.p
-        if self.leg_start_m is None:
-            self.leg_start_m = pos
-        if leg.kind == 'timed':
-            return _Target(heading_rad=leg.heading_rad) if leg.heading_rad is not None else None
-        waves = leg.waves_from_yaw_rad if leg.waves_from_yaw_rad is not None \
-            else p.waves_from_yaw_rad
-        pts = leg.waypoints_m
-        a = self.leg_start_m if self.waypoint == 0 else pts[self.waypoint - 1]
-        target = _Target(path=(a, pts[self.waypoint]), waves_from_yaw_rad=waves)
-        if leg.kind == 'station_keep':
-            target.station = pts[0]
-            target.station_radius_m = leg.station_radius_m or p.station_radius_m
-            target.station_method = leg.station_method or p.station_method
-        return target
-
     # -- the stepper ---------------------------------------------------------------------------
-    def _initial(self) -> dict[str, float]:
+    def initial_outputs(self) -> dict[str, float]:
         nan = math.nan
         return {HELM.rudder_angle_rad: nan, HELM.heading_setpoint_rad: nan,
                 HELM.speed_setpoint_m_s: nan, HELM.cross_track_m: nan,
@@ -514,197 +505,13 @@ class HelmStepper:
                 HELM.outside_command: 0.0, HELM.fallbacks: 0.0,
                 HELM.station_method: STATION_CODES['none']}
 
-    def initial_outputs(self) -> dict[str, float]:
-        return self._initial()
+    def compiled_step(self) -> tuple[str, tuple] | None:
+        """``('helm', args)`` for helm_kernel.whole_step (core/stepper.py): the helm has no
+        Python-only step; None only while the engine's fused loop has no 'helm' kind."""
+        return ('helm', self._args) if _FUSED_KIND else None
 
     def step(self, t_s: float, dt_s: float, inputs) -> dict[str, float]:
-        if dt_s != self.dt_s:
-            self.dt_s = dt_s            # the step counts follow the run's step
-        self._n += 1
-        pos = self._pos = (inputs[HULL.east_m], inputs[HULL.north_m])
-        self._filter(inputs, dt_s)
-        self._apply_pending(pos)
-        self._watchdog()
-        outside = self._outside_target(pos)
-        target = outside if outside is not None else self._plan_target(pos)
-        out = self._steer(target, pos, inputs, dt_s, key=('outside', self.fallbacks)
-                          if outside is not None else ('leg', self.leg))
-        out[HELM.outside_command] = 1.0 if outside is not None else 0.0
-        self._advance_plan(outside is not None, out)
-        out[HELM.leg_index] = float(self.leg)
-        out[HELM.fallbacks] = float(self.fallbacks)
-        return out
-
-    def _filter(self, inputs, dt_s: float) -> None:
-        """Low-pass the speed through the water and the current (the velocity over ground
-        minus that through the water) over course_filter_s."""
-        ve, vn = inputs[HULL.velocity_east_m_s], inputs[HULL.velocity_north_m_s]
-        psi, u, v = inputs[HULL.yaw_rad], inputs[HULL.surge_speed_m_s], inputs[HULL.sway_speed_m_s]
-        c, s = math.cos(psi), math.sin(psi)
-        ce, cn = ve - (u * c - v * s), vn - (u * s + v * c)
-        if self._current is None:
-            self._current, self._speed, self._sway = [ce, cn], u, v
-            return
-        k = dt_s / (self.p.course_filter_s + dt_s)
-        cur = self._current
-        cur[0] += (ce - cur[0]) * k
-        cur[1] += (cn - cur[1]) * k
-        self._speed += (u - self._speed) * k
-        self._sway += (v - self._sway) * k
-
-    def _crab_rad(self, chi_rad: float) -> float:
-        """The crab angle [rad], heading minus course, that makes good the course ``chi_rad``:
-        the vessel's own drift angle through the water, atan2(v, u) of the low-passed surge
-        and sway (a turn's sideslip, the leeway of a sea on the beam), plus asin(Vc / U) of
-        the measured current Vc across the course (+ to port) at the speed U through the
-        water; within +-max_crab_deg. Both are taken in frames that do not turn with the
-        course made good (body axes, the world-fixed current), so the correction does not
-        lag the vessel's turns."""
-        cur, u, v = self._current, self._speed, self._sway
-        speed = math.hypot(u, v)
-        if not self.p.drift_correction or cur is None or speed < 0.05:
-            return 0.0
-        across = -cur[0] * math.sin(chi_rad) + cur[1] * math.cos(chi_rad)
-        limit = math.radians(self.p.max_crab_deg)
-        beta = math.atan2(v, u) + math.asin(min(max(across / speed, -1.0), 1.0))
-        return min(max(beta, -limit), limit)
-
-    def _steer(self, target: _Target | None, pos, inputs, dt_s: float, key) -> dict:
-        nan = math.nan
-        out = {HELM.rudder_angle_rad: nan, HELM.heading_setpoint_rad: nan,
-               HELM.speed_setpoint_m_s: nan, HELM.cross_track_m: nan,
-               HELM.distance_to_target_m: nan, HELM.station_method: STATION_CODES['none']}
-        psi, r = inputs[HULL.yaw_rad], inputs[HULL.yaw_rate_rad_s]
-        if target is None:
-            self._steering = False
-            return out
-        if not self._steering:
-            self.pid.reset(self.pid.command)
-        self._steering = True
-        if target.rudder_rad is not None:
-            self.pid.integral = 0.0
-            out[HELM.rudder_angle_rad] = self.pid.hold(target.rudder_rad, dt_s)
-            return out
-        heading = target.heading_rad
-        self._rate_ref = 0.0
-        if heading is None:
-            heading = self._guidance(target, pos, psi, out, key)
-        out[HELM.heading_setpoint_rad] = heading
-        out[HELM.rudder_angle_rad] = self.pid.rudder(wrap_angle(heading - psi), r, dt_s,
-                                                     self._rate_ref)
-        return out
-
-    def _guidance(self, target: _Target, pos, psi: float, out: dict, key) -> float:
-        """The heading setpoint of a path or a station (and its guidance outputs)."""
-        p = self.p
-        if target.station is not None:
-            d = math.hypot(pos[0] - target.station[0], pos[1] - target.station[1])
-            out[HELM.distance_to_target_m] = d
-            st = self._station_state(key, target)
-            if not st.inside and d <= target.station_radius_m:
-                st.inside = True
-            if st.inside:
-                return self._keep_station(target, st, pos, psi, d, out)
-        a, b = target.path
-        chi, cross, _, _ = los_course(pos, a, b, p.lookahead_m)
-        out[HELM.cross_track_m] = cross
-        if target.station is None:
-            out[HELM.distance_to_target_m] = math.hypot(pos[0] - b[0], pos[1] - b[1])
-        return wrap_angle(chi - self._crab_rad(chi))
-
-    def _station_state(self, key, target: _Target) -> _Station:
-        if key != self._station_key:
-            self._station_key = key
-            self._station = _Station(method=target.station_method)
-        return self._station
-
-    def _keep_station(self, target: _Target, st: _Station, pos, psi: float, d: float,
-                      out: dict) -> float:
-        p = self.p
-        st.inside_steps += 1
-        if st.method == 'auto' and not st.decided:
-            st.decided = True
-            drift = self._drift_against(target)
-            st.steering = 'hold' if drift >= max(p.auto_min_drift_ratio * self._speed,
-                                                 MIN_DRIFT_M_S) else 'circle'
-            self.station_log.append((self._key_leg(), self._n, st.steering))
-        elif st.method != 'auto' and not st.decided:
-            st.decided, st.steering = True, st.method
-            self.station_log.append((self._key_leg(), self._n, st.steering))
-        if st.method == 'auto' and st.steering == 'hold':
-            st.outside_steps = st.outside_steps + 1 if d > target.station_radius_m else 0
-            if st.outside_steps > round(p.auto_patience_s / self.dt_s):
-                st.steering = 'circle'
-                self.station_log.append((self._key_leg(), self._n, 'circle'))
-        out[HELM.station_method] = STATION_CODES[st.steering]
-        if st.steering == 'circle':
-            orbit = p.orbit_fraction * target.station_radius_m
-            chi, error = circle_course(pos, target.station, orbit, p.lookahead_m)
-            out[HELM.cross_track_m] = -error        # + inside the orbit (to port, ccw)
-            self._rate_ref = self._speed / (orbit + max(error, 0.0) + 1e-9)
-            return wrap_angle(chi - self._crab_rad(chi))
-        return self._hold(target, pos, out)
-
-    def _key_leg(self) -> int:
-        return self._station_key[1] if self._station_key[0] == 'leg' else -1
-
-    def _drift_against(self, target: _Target) -> float:
-        """The measured current's component against the waves [m/s] (+ sets downwave)."""
-        if self._current is None:
-            return 0.0
-        w = target.waves_from_yaw_rad
-        return -(self._current[0] * math.cos(w) + self._current[1] * math.sin(w))
-
-    def _hold(self, target: _Target, pos, out: dict) -> float:
-        """Head into the waves; the speed setpoint from the along-wave offset (module doc)."""
-        p = self.p
-        w = target.waves_from_yaw_rad
-        cw, sw = math.cos(w), math.sin(w)
-        rx, ry = pos[0] - target.station[0], pos[1] - target.station[1]
-        upwave = rx * cw + ry * sw                   # + upwave of the point
-        lateral = -rx * sw + ry * cw                 # + to port of the wave direction
-        speed = self._drift_against(target) - p.hold_kp_m_s_per_m * upwave
-        out[HELM.speed_setpoint_m_s] = min(max(speed, 0.0), p.hold_max_speed_m_s)
-        out[HELM.cross_track_m] = lateral
-        return wrap_angle(w + math.atan2(-lateral, p.lookahead_m))
-
-    # -- the plan ----------------------------------------------------------------------------
-    def _advance_plan(self, outside: bool, out: dict) -> None:
-        """Count the step in the leg in force; end it on arrival, when kept or at its limit."""
-        if self.leg >= len(self.plan):
-            return
-        leg = self.plan[self.leg]
-        self.leg_steps += 1
-        reason = None
-        if not outside and leg.kind in ('goto', 'route'):
-            reason = self._waypoint_progress(leg, out)
-        if not outside and leg.kind == 'station_keep' and self._station_key == (
-                'leg', self.leg) and self._station.inside_steps >= max(leg.station_steps, 1):
-            reason = KEPT
-        if reason is None and self.leg_steps >= leg.max_steps:
-            reason = DURATION if leg.kind == 'timed' else TIME_LIMIT
-        if reason is not None:
-            self.leg_log.append((self.leg, self._n, reason))
-            self.leg += 1
-            self.leg_steps, self.leg_start_m, self.waypoint = 0, None, 0
-
-    def _waypoint_progress(self, leg: PlanLeg, out: dict) -> str | None:
-        d = out[HELM.distance_to_target_m]
-        radius = leg.acceptance_radius_m or self.p.acceptance_radius_m
-        last = self.waypoint == len(leg.waypoints_m) - 1
-        passed = False
-        if not last and self.leg_start_m is not None:
-            a = self.leg_start_m if self.waypoint == 0 else leg.waypoints_m[self.waypoint - 1]
-            b = leg.waypoints_m[self.waypoint]
-            _, _, along, length = los_course(self._pos, a, b, self.p.lookahead_m)
-            passed = along >= length
-        if d == d and d <= radius or passed:
-            if last:
-                return ARRIVED
-            self.waypoint += 1
-        return None
-
-    @property
-    def integral(self) -> float:
-        """The heading loop's integral term [rad of rudder]."""
-        return self.pid.integral
+        """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` held: whole_step."""
+        self._inputs[:] = self._pick_inputs(inputs)
+        hk.whole_step(t_s, dt_s, self._inputs, self._outputs, self._args)
+        return dict(zip(self.output_signals, self._outputs.tolist()))
