@@ -54,6 +54,10 @@ a mission's schedule; a goto or route leg on arrival at its last waypoint, a sta
 after ``station_steps`` steps once first inside the station radius, any leg at ``max_steps``.
 ``HELM.leg_index`` at step n is the leg in force from step n + 1, so every stepper that follows
 the mission switches at the same step; ``HelmStepper.leg_log`` records (leg, step, reason).
+
+The step is one compiled call, core/helm_kernel.whole_step, over the helm's state array (the
+filter, the PID, the leg in force, the outside commands and those taken since the last step,
+the station keeping under way), the plan as tables of legs and waypoints, and the logs.
 """
 from __future__ import annotations
 
@@ -281,9 +285,9 @@ def _plan_tables(plan: Sequence[PlanLeg], p: HelmParams) -> tuple[np.ndarray, np
     return legs, waypoints
 
 
-def _constants(p: HelmParams) -> tuple[float, ...]:
-    """helm_kernel's constants (its CONSTANTS_SIZE floats) of ``p``."""
-    k = [0.0] * hk.CONSTANTS_SIZE
+def _constants(p: HelmParams) -> np.ndarray:
+    """helm_kernel's constants (CONSTANTS_SIZE floats) of ``p``."""
+    k = np.zeros(hk.CONSTANTS_SIZE)
     k[hk.KP], k[hk.KI], k[hk.KD] = (p.heading_kp_rad_per_rad, p.heading_ki_per_s,
                                     p.heading_kd_s)
     k[hk.MAX_RUDDER], k[hk.MAX_RUDDER_RATE] = p.max_rudder_rad, p.max_rudder_rate_rad_s
@@ -299,7 +303,14 @@ def _constants(p: HelmParams) -> tuple[float, ...]:
     k[hk.WAVES_FROM] = p.waves_from_yaw_rad
     k[hk.WATCHDOG] = 0.0 if p.command_timeout_s is None else 1.0
     k[hk.COMMAND_TIMEOUT_S] = 0.0 if p.command_timeout_s is None else p.command_timeout_s
-    return tuple(float(v) for v in k)
+    return k
+
+
+# the output signals, looked up once
+(_RUDDER, _HEADING, _SPEED, _CROSS, _DISTANCE, _LEG, _OUTSIDE, _FALLBACKS, _METHOD) = (
+    HELM.rudder_angle_rad, HELM.heading_setpoint_rad, HELM.speed_setpoint_m_s,
+    HELM.cross_track_m, HELM.distance_to_target_m, HELM.leg_index, HELM.outside_command,
+    HELM.fallbacks, HELM.station_method)
 
 
 class HelmStepper:
@@ -321,10 +332,8 @@ class HelmStepper:
     input_signals = (HULL.east_m, HULL.north_m, HULL.yaw_rad, HULL.yaw_rate_rad_s,
                      HULL.velocity_east_m_s, HULL.velocity_north_m_s, HULL.surge_speed_m_s,
                      HULL.sway_speed_m_s)
-    output_signals = (HELM.rudder_angle_rad, HELM.heading_setpoint_rad,
-                      HELM.speed_setpoint_m_s, HELM.cross_track_m, HELM.distance_to_target_m,
-                      HELM.leg_index, HELM.outside_command, HELM.fallbacks,
-                      HELM.station_method)
+    output_signals = (_RUDDER, _HEADING, _SPEED, _CROSS, _DISTANCE, _LEG, _OUTSIDE,
+                      _FALLBACKS, _METHOD)
     optional_signals = (HELM.rudder_angle_rad, HELM.heading_setpoint_rad,
                         HELM.speed_setpoint_m_s, HELM.cross_track_m, HELM.distance_to_target_m)
 
@@ -514,4 +523,8 @@ class HelmStepper:
         """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` held: whole_step."""
         self._inputs[:] = self._pick_inputs(inputs)
         hk.whole_step(t_s, dt_s, self._inputs, self._outputs, self._args)
-        return dict(zip(self.output_signals, self._outputs.tolist()))
+        rudder, heading, speed, cross, distance, leg, outside, fallbacks, method = \
+            self._outputs.tolist()
+        return {_RUDDER: rudder, _HEADING: heading, _SPEED: speed, _CROSS: cross,
+                _DISTANCE: distance, _LEG: leg, _OUTSIDE: outside, _FALLBACKS: fallbacks,
+                _METHOD: method}

@@ -528,7 +528,7 @@ def whole_step(t_s, dt_s, inputs, outputs, args):
     out; ``legs``, float64 (legs, LEG_COLUMNS); ``waypoints``, float64 (points, 2) east, north
     [m]; ``leg_log``, float64 (legs, 3): leg, step, reason; ``station_log``, float64 (rows, 3):
     leg (-1: an outside command's station), step, method code; ``constants``, CONSTANTS_SIZE
-    floats). The step counts (watchdog, auto patience) follow ``dt_s``.
+    float64). The step counts (watchdog, auto patience) follow ``dt_s``.
     """
     state, legs, waypoints, leg_log, station_log, k = args
     state[DT] = dt_s
