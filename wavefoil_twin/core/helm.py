@@ -255,12 +255,11 @@ def _nan_as_none(value: float) -> float | None:
     return None if value != value else float(value)
 
 
-def _point(state, flag: int | None, east: int) -> tuple[float, float] | None:
-    """The point (east, north) [m] at ``state[east]``, ``state[east + 1]``; None when its
-    ``flag`` is 0 (or, without a flag, when it is NaN)."""
-    if (state[flag] == 0.0) if flag is not None else state[east] != state[east]:
-        return None
-    return float(state[east]), float(state[east + 1])
+def _point(state, east: int, flag: int | None = None) -> tuple[float, float] | None:
+    """The point (east, north) [m] at ``state[east]``, ``state[east + 1]``; None when
+    ``state[flag]`` is 0 (without a flag: when the point is NaN)."""
+    unset = state[east] != state[east] if flag is None else state[flag] == 0.0
+    return None if unset else (float(state[east]), float(state[east + 1]))
 
 
 def _plan_tables(plan: Sequence[PlanLeg], p: HelmParams) -> tuple[np.ndarray, np.ndarray]:
@@ -399,7 +398,7 @@ class HelmStepper:
     @property
     def leg_start_m(self) -> tuple[float, float] | None:
         """Where the vessel was (east, north) [m] at the leg's first step (None: before it)."""
-        return _point(self._state, hk.LEG_START_SET, hk.LEG_START_E)
+        return _point(self._state, hk.LEG_START_E, hk.LEG_START_SET)
 
     @property
     def waypoint(self) -> int:
@@ -436,10 +435,10 @@ class HelmStepper:
         method = s[hk.OUT_METHOD]
         return _Outside(heading_rad=_nan_as_none(s[hk.OUT_HEADING]),
                        rudder_angle_rad=_nan_as_none(s[hk.OUT_RUDDER]),
-                       goal_m=_point(s, None, hk.OUT_GOAL_E),
-                       goal_from_m=_point(s, hk.OUT_FROM_SET, hk.OUT_FROM_E),
+                       goal_m=_point(s, hk.OUT_GOAL_E),
+                       goal_from_m=_point(s, hk.OUT_FROM_E, hk.OUT_FROM_SET),
                        station_method=STATION_METHODS[int(method) - 1] if method else None,
-                       station_point_m=_point(s, hk.OUT_POINT_SET, hk.OUT_POINT_E),
+                       station_point_m=_point(s, hk.OUT_POINT_E, hk.OUT_POINT_SET),
                        since_steps=int(s[hk.OUT_SINCE]))
 
     # -- outside commands ---------------------------------------------------------------
