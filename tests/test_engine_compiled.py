@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from wavefoil_twin.core.signals import CONTROL
 from wavefoil_twin.sim import engine
@@ -183,3 +184,44 @@ def test_the_steppers_load_their_compiled_steps_when_built():
                          env={**os.environ, 'PYTHONPATH': str(ROOT)})
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.split()[-5:] == ['[1,', '1,', '1,', '1,', '1]']
+
+
+def _mission_run(cut_s, monkeypatch, compiled):
+    """The 24 h benchmark mission with every leg cut to ``cut_s`` of sim and every step
+    recorded, on the compiled path or (FusedSteps.of None) the Python loop."""
+    from wavefoil_twin.missions.runner import MissionRunner
+    from wavefoil_twin.missions.spec import mission_from_dict
+    path = ROOT / 'config' / 'missions' / 'bench_24h.yaml'
+    data = yaml.safe_load(path.read_text())
+    for leg in data['legs']:
+        leg['time_limit_s'] = cut_s
+        if 'station_keep' in leg:
+            leg['station_keep']['duration_s'] = cut_s
+    data['record_interval_s'] = data['dt_s']
+    data['sea_transition_s'] = 5.0
+    calls = []
+    with monkeypatch.context() as patch:
+        if compiled:
+            advance = FusedSteps.advance
+            patch.setattr(FusedSteps, 'advance',
+                          lambda self, *a, **k: calls.append(1) or advance(self, *a, **k))
+        else:
+            patch.setattr(FusedSteps, 'of', classmethod(lambda cls, steppers, names: None))
+        runner = MissionRunner(mission_from_dict(data, source=str(path), base_dir=path.parent))
+        result = runner.run()
+    return result, runner, len(calls)
+
+
+def test_a_mission_on_the_compiled_path_is_the_python_loops(monkeypatch):
+    """Transits, station keeping, sea changes (crossfades: Python) and the helm ending each
+    leg on its step: the same rows, leg ends and helm logs."""
+    compiled, runner, calls = _mission_run(40.0, monkeypatch, compiled=True)
+    python, python_runner, _ = _mission_run(40.0, monkeypatch, compiled=False)
+    assert calls > 5                                    # the compiled path was taken
+    assert compiled.complete and python.complete
+    assert compiled.timeseries.values.tobytes() == python.timeseries.values.tobytes()
+    assert [(r.t_start_s, r.t_end_s, r.complete) for r in runner.records] == \
+        [(r.t_start_s, r.t_end_s, r.complete) for r in python_runner.records]
+    helm = next(s for s in runner.steppers if s.name == 'helm')
+    python_helm = next(s for s in python_runner.steppers if s.name == 'helm')
+    assert helm.leg_log == python_helm.leg_log and helm.station_log == python_helm.station_log

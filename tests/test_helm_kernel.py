@@ -7,7 +7,6 @@ import numba
 import numpy as np
 import pytest
 
-from wavefoil_twin.core import helm as helm_module
 from wavefoil_twin.core import helm_kernel
 from wavefoil_twin.core.helm import HelmParams, HelmStepper, PlanLeg
 from wavefoil_twin.core.signals import HULL
@@ -42,8 +41,7 @@ def commands(helm, n):
         helm.command(**given[n])
 
 
-def test_the_kernel_through_compiled_step_is_the_step(monkeypatch):
-    monkeypatch.setattr(helm_module, '_FUSED_KIND', True)
+def test_the_kernel_through_compiled_step_is_the_step():
     by_step = HelmStepper(params(command_timeout_s=1.0), PLAN, dt_s=DT)
     compiled = HelmStepper(params(command_timeout_s=1.0), PLAN, dt_s=DT)
     names = by_step.input_signals
@@ -60,14 +58,6 @@ def test_the_kernel_through_compiled_step_is_the_step(monkeypatch):
     assert compiled.leg_log == by_step.leg_log and len(by_step.leg_log) == len(PLAN)
     assert compiled.station_log == by_step.station_log != []
     assert compiled.fallbacks == by_step.fallbacks == 1
-
-
-def test_compiled_step_waits_for_the_engine_to_know_the_helm(monkeypatch):
-    helm = HelmStepper(params(), PLAN, dt_s=DT)
-    monkeypatch.setattr(helm_module, '_FUSED_KIND', False)
-    assert helm.compiled_step() is None
-    monkeypatch.setattr(helm_module, '_FUSED_KIND', True)
-    assert helm.compiled_step()[0] == 'helm'
 
 
 def test_a_command_writes_the_state_and_applies_at_the_next_step():
@@ -95,8 +85,7 @@ def test_the_station_log_keeps_every_row_of_many_outside_stations():
     assert helm.station_log == [(-1, 1 + 4 * n, 'circle') for n in range(40)]
 
 
-def test_every_helm_gives_args_of_one_numba_type(monkeypatch):
-    monkeypatch.setattr(helm_module, '_FUSED_KIND', True)
+def test_every_helm_gives_args_of_one_numba_type():
     helms = [HelmStepper(params(), dt_s=DT),
              HelmStepper(params(command_timeout_s=2.0, drift_correction=False), PLAN, dt_s=0.015)]
     types = {numba.typeof(h.compiled_step()[1]) for h in helms}

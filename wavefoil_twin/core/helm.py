@@ -72,7 +72,7 @@ from wavefoil_twin.core import helm_kernel as hk
 from wavefoil_twin.core.geodesy import GeoOrigin, enu_from_geodetic
 from wavefoil_twin.core.helm_kernel import wrap_angle
 from wavefoil_twin.core.signals import HELM, HULL
-from wavefoil_twin.core.stepper import COMPILED_KINDS
+from wavefoil_twin.core.stepper import load_kernel
 from wavefoil_twin.errors import TwinConfigError, is_number, shown
 
 STATION_METHODS = ('circle', 'hold', 'auto')
@@ -84,8 +84,6 @@ ARRIVED, KEPT, TIME_LIMIT, DURATION = 'arrived', 'kept', 'time limit', 'duration
 LEG_END_REASONS = (ARRIVED, KEPT, TIME_LIMIT, DURATION)
 # the station methods a leg or a command asks, as helm_kernel codes them
 _METHOD_CODES = {'circle': hk.CIRCLE, 'hold': hk.HOLD, 'auto': hk.AUTO}
-# the engine's fused loop calls helm_kernel.whole_step once its kinds include the helm's
-_FUSED_KIND = 'helm' in COMPILED_KINDS
 __all__ = ['STATION_METHODS', 'LEG_KINDS', 'LEG_END_REASONS', 'HelmParams', 'PlanLeg',
            'HelmStepper', 'wrap_angle', 'los_course', 'circle_course', 'station_code_name']
 
@@ -359,6 +357,7 @@ class HelmStepper:
         self._pick_inputs = operator.itemgetter(*self.input_signals)
         self._inputs = np.zeros(len(self.input_signals))
         self._outputs = np.zeros(len(self.output_signals))
+        load_kernel(hk.whole_step, self._args, len(self.input_signals), len(self.output_signals))
 
     def _make_room_in_station_log(self) -> None:
         """Grow the station log to hold what can come before Python's next command: two rows
@@ -515,8 +514,8 @@ class HelmStepper:
 
     def compiled_step(self) -> tuple[str, tuple] | None:
         """``('helm', args)`` for helm_kernel.whole_step (core/stepper.py): the helm has no
-        Python-only step; None only while the engine's fused loop has no 'helm' kind."""
-        return ('helm', self._args) if _FUSED_KIND else None
+        Python-only step."""
+        return 'helm', self._args
 
     def step(self, t_s: float, dt_s: float, inputs) -> dict[str, float]:
         """Advance from ``t_s`` to ``t_s + dt_s`` [s] with ``inputs`` held: whole_step."""

@@ -1,6 +1,6 @@
 """The decorator of the steppers' compiled kernels (core/control_kernel.py, foil_kernel.py,
-hold_kernel.py, hull_kernel.py, macro_kernel.py, plane_kernel.py, pto_kernel.py,
-sea_kernel.py, wave_kernel.py).
+helm_kernel.py, hold_kernel.py, hull_kernel.py, macro_kernel.py, plane_kernel.py,
+pto_kernel.py, sea_kernel.py, wave_kernel.py).
 
 numba ``njit`` with its on-disk cache: machine code is compiled on the first run and loaded on
 every later one. numba keeps the cache in ``__pycache__`` next to the source when that is
@@ -22,9 +22,9 @@ from pathlib import Path
 
 from numba import njit
 
-KERNEL_FILES = ('control_kernel.py', 'foil_kernel.py', 'hold_kernel.py', 'hull_kernel.py',
-                'jit_kernel.py', 'macro_kernel.py', 'plane_kernel.py', 'pto_kernel.py',
-                'sea_kernel.py', 'wave_kernel.py')
+KERNEL_FILES = ('control_kernel.py', 'foil_kernel.py', 'helm_kernel.py', 'hold_kernel.py',
+                'hull_kernel.py', 'jit_kernel.py', 'macro_kernel.py', 'plane_kernel.py',
+                'pto_kernel.py', 'sea_kernel.py', 'wave_kernel.py')
 STAMP_PREFIX = 'kernels-'
 STAMP_SUFFIX = '.stamp'
 

@@ -9,7 +9,7 @@ them (``finite``: stepper.check_finite's rule) and keeps the new vector as the s
 
 Arguments, per stepper ``s`` in the engine's order: ``kinds[s]`` the index of its kind in
 core/stepper.COMPILED_KINDS, ``slots[s]`` its place among the steppers of that kind (the
-tuples ``wave`` ... ``control`` hold their ``args``, None for a kind no stepper has),
+tuples ``wave`` ... ``helm`` hold their ``args``, None for a kind no stepper has),
 ``in_index[s]`` / ``out_index[s]`` the positions of its input and output signals in the
 signal vector, ``ins[s]`` / ``outs[s]`` its input and output buffers. ``optional[k]``:
 whether signal ``k`` may be NaN (absent).
@@ -18,10 +18,17 @@ from __future__ import annotations
 
 import math
 
-from wavefoil_twin.core import control_kernel, foil_kernel, hull_kernel, pto_kernel, wave_kernel
+from wavefoil_twin.core import (
+    control_kernel,
+    foil_kernel,
+    helm_kernel,
+    hull_kernel,
+    pto_kernel,
+    wave_kernel,
+)
 from wavefoil_twin.core.jit_kernel import kernel
 
-WAVE, HULL, FOIL, PTO, CONTROL = range(5)      # core/stepper.COMPILED_KINDS' order
+WAVE, HULL, FOIL, PTO, CONTROL, HELM = range(6)    # core/stepper.COMPILED_KINDS' order
 DONE, FAILED, NEEDS_PYTHON, LEFT = range(4)    # how ``advance`` ended
 
 
@@ -37,7 +44,7 @@ def finite(values, optional):
 
 
 @kernel
-def _whole_step(kind, slot, t_s, dt_s, inputs, outputs, wave, hull, foil, pto, control):
+def _whole_step(kind, slot, t_s, dt_s, inputs, outputs, wave, hull, foil, pto, control, helm):
     """One stepper's step: its kind's ``whole_step`` with its ``args``. A kind no stepper has
     comes as None, and numba drops its branch (so its args need no type)."""
     if kind == WAVE:
@@ -52,8 +59,11 @@ def _whole_step(kind, slot, t_s, dt_s, inputs, outputs, wave, hull, foil, pto, c
     elif kind == PTO:
         if pto is not None:
             pto_kernel.whole_step(t_s, dt_s, inputs, outputs, pto[slot])
-    elif control is not None:
-        control_kernel.whole_step(t_s, dt_s, inputs, outputs, control[slot])
+    elif kind == CONTROL:
+        if control is not None:
+            control_kernel.whole_step(t_s, dt_s, inputs, outputs, control[slot])
+    elif helm is not None:
+        helm_kernel.whole_step(t_s, dt_s, inputs, outputs, helm[slot])
 
 
 @kernel
@@ -70,7 +80,7 @@ def _ready(kinds, slots, hull):
 
 @kernel
 def advance(n_first, n_steps, dt_s, signals, new, kinds, slots, in_index, out_index, ins, outs,
-            optional, wave, hull, foil, pto, control, watch, watched, times, rows):
+            optional, wave, hull, foil, pto, control, helm, watch, watched, times, rows):
     """Macro steps ``n_first`` ... ``n_first + n_steps - 1``, step n advancing from
     t = (n - 1) dt_s [s] to n dt_s.
 
@@ -95,7 +105,7 @@ def advance(n_first, n_steps, dt_s, signals, new, kinds, slots, in_index, out_in
             for j in range(take.shape[0]):
                 inputs[j] = signals[take[j]]
             _whole_step(kinds[s], slots[s], t_prev, dt_s, inputs, outputs, wave, hull, foil,
-                        pto, control)
+                        pto, control, helm)
             for j in range(put.shape[0]):
                 new[put[j]] = outputs[j]
         if not finite(new, optional):

@@ -13,8 +13,8 @@ that may be absent (no damping command, no speed setpoint) is NaN then, on the w
 engine, never an in-band number.
 
 Compiled steps. A stepper whose whole step is one compiled kernel also offers
-``compiled_step()``: ``(kind, args)``, or None while its next step needs Python (a crossfade,
-a table rebuilt, a helm to follow). ``kind`` is one of ``COMPILED_KINDS``, the kernels that
+``compiled_step()``: ``(kind, args)``, or None while its next step needs Python (a
+crossfade). ``kind`` is one of ``COMPILED_KINDS``, the kernels that
 core/macro_kernel.py's loop calls by name: ``<kind>_kernel.whole_step(t_s, dt_s, inputs,
 outputs, args)`` advances from ``t_s`` to ``t_s + dt_s`` with ``inputs`` (float64, in
 ``input_signals`` order) held and writes ``outputs`` (float64, in ``output_signals`` order).
@@ -33,7 +33,7 @@ import numpy as np
 from wavefoil_twin.errors import IntegrationError
 
 # the steppers with a compiled whole step (module docstring), by their kernel modules' names
-COMPILED_KINDS = ('wave', 'hull', 'foil', 'pto', 'control')
+COMPILED_KINDS = ('wave', 'hull', 'foil', 'pto', 'control', 'helm')
 
 
 class Stepper(Protocol):

@@ -67,13 +67,13 @@ class FusedSteps:
                 until: tuple[str, float] | None = None) -> tuple[int, int]:
         """``macro_kernel.advance`` from step ``n_first``: (steps done, how it ended);
         ``until`` = (signal, value): end after the step where the signal leaves the value."""
-        kinds, slots, (wave, hull, foil, pto, control) = args
+        kinds, slots, (wave, hull, foil, pto, control, helm) = args
         watch, watched = (-1, 0.0) if until is None else (self.names.index(until[0]),
                                                          float(until[1]))
         done, status = macro_kernel.advance(
             n_first, n_steps, dt_s, signals, self._new, kinds, slots, self.in_index,
             self.out_index, self.ins, self.outs, self.optional, wave, hull, foil, pto, control,
-            watch, watched, times, rows)
+            helm, watch, watched, times, rows)
         return int(done), int(status)
 
     def failed_outputs(self) -> list[dict[str, float]]:
