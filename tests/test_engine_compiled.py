@@ -131,8 +131,8 @@ def test_row_store_extend_keeps_what_appends_keep(keep_rows, chunk_rows):
             one.append(t[i], tuple(v[i]))
         i = 0
         while i < n:                # batches of random sizes, some rows appended one by one
-            m = min(int(rng.integers(1, 12)), n - i)
-            if rng.random() < 0.3:
+            m = min(int(rng.integers(0, 12)), n - i)       # 0: an empty run of steps
+            if m and rng.random() < 0.3:
                 many.append(t[i], tuple(v[i]))
                 m = 1
             else:
@@ -170,20 +170,23 @@ def test_the_steppers_load_their_compiled_steps_when_built():
     """A node's first step has a deadline: building the vessel loads (on a first run
     compiles) every whole step, so none is compiled or loaded inside a step."""
     code = textwrap.dedent('''
-        from wavefoil_twin.core import (control_kernel, foil_kernel, hull_kernel, pto_kernel,
-                                        wave_kernel)
+        from wavefoil_twin.core import (control_kernel, foil_kernel, helm_kernel, hull_kernel,
+                                        pto_kernel, wave_kernel)
+        from wavefoil_twin.core.helm import HelmParams, HelmStepper
         from wavefoil_twin.sim.config import load_config
         from wavefoil_twin.sim.model import build_vessel
-        kernels = (wave_kernel, hull_kernel, foil_kernel, pto_kernel, control_kernel)
+        kernels = (wave_kernel, hull_kernel, foil_kernel, pto_kernel, control_kernel,
+                   helm_kernel)
         assert not any(k.whole_step.signatures for k in kernels)
         build_vessel(load_config('fleur'))
+        HelmStepper(HelmParams(max_rudder_rad=0.5, max_rudder_rate_rad_s=0.2), dt_s=0.01)
         print([len(k.whole_step.signatures) for k in kernels])
     ''')
     out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                          timeout=300, stdin=subprocess.DEVNULL,
                          env={**os.environ, 'PYTHONPATH': str(ROOT)})
     assert out.returncode == 0, out.stderr[-2000:]
-    assert out.stdout.split()[-5:] == ['[1,', '1,', '1,', '1,', '1]']
+    assert out.stdout.split()[-6:] == ['[1,', '1,', '1,', '1,', '1,', '1]']
 
 
 def _mission_run(cut_s, monkeypatch, compiled):
@@ -197,9 +200,9 @@ def _mission_run(cut_s, monkeypatch, compiled):
         leg['time_limit_s'] = cut_s
         if 'station_keep' in leg:
             leg['station_keep']['duration_s'] = cut_s
-    data['record_interval_s'] = data['dt_s']
+    data['record_interval_s'] = 7 * data['dt_s']        # every 7th step: runs cut rows
     data['sea_transition_s'] = 5.0
-    calls = []
+    calls, progress = [], []
     with monkeypatch.context() as patch:
         if compiled:
             advance = FusedSteps.advance
@@ -207,21 +210,44 @@ def _mission_run(cut_s, monkeypatch, compiled):
                           lambda self, *a, **k: calls.append(1) or advance(self, *a, **k))
         else:
             patch.setattr(FusedSteps, 'of', classmethod(lambda cls, steppers, names: None))
-        runner = MissionRunner(mission_from_dict(data, source=str(path), base_dir=path.parent))
+        runner = MissionRunner(mission_from_dict(data, source=str(path), base_dir=path.parent),
+                               progress=lambda t, label: progress.append((t, label)))
         result = runner.run()
-    return result, runner, len(calls)
+    return result, runner, len(calls), progress
 
 
 def test_a_mission_on_the_compiled_path_is_the_python_loops(monkeypatch):
     """Transits, station keeping, sea changes (crossfades: Python) and the helm ending each
     leg on its step: the same rows, leg ends and helm logs."""
-    compiled, runner, calls = _mission_run(40.0, monkeypatch, compiled=True)
-    python, python_runner, _ = _mission_run(40.0, monkeypatch, compiled=False)
+    compiled, runner, calls, progress = _mission_run(40.0, monkeypatch, compiled=True)
+    python, python_runner, _, python_progress = _mission_run(40.0, monkeypatch, compiled=False)
     assert calls > 5                                    # the compiled path was taken
     assert compiled.complete and python.complete
+    assert compiled.timeseries.t_s.tobytes() == python.timeseries.t_s.tobytes()
     assert compiled.timeseries.values.tobytes() == python.timeseries.values.tobytes()
+    assert progress == python_progress and len(progress) > 10
     assert [(r.t_start_s, r.t_end_s, r.complete) for r in runner.records] == \
         [(r.t_start_s, r.t_end_s, r.complete) for r in python_runner.records]
     helm = next(s for s in runner.steppers if s.name == 'helm')
     python_helm = next(s for s in python_runner.steppers if s.name == 'helm')
     assert helm.leg_log == python_helm.leg_log and helm.station_log == python_helm.station_log
+
+
+def test_a_kernel_that_raises_keeps_the_steps_before_it(monkeypatch):
+    """An exception out of a compiled run ends the steps as a failing stepper does: the
+    message returned, the steps the run finished kept (their times are written as they
+    finish)."""
+    steppers, dt_s = _steppers('propulsion')
+    loop = engine.JacobiLoop(steppers, dt_s)
+    names = sorted(loop.signals)
+    advance, kept = FusedSteps.advance, []
+
+    def three_then_raise(self, args, n_first, n_steps, *rest, **kw):
+        advance(self, args, n_first, 3, *rest, **kw)
+        raise RuntimeError('control: mode change events not drained')
+    monkeypatch.setattr(FusedSteps, 'advance', three_then_raise)
+    error = loop.advance_compiled(100, names, row=lambda n, s: None,
+                                  rows=lambda n, t, v: kept.append((n, t.copy())))
+    assert error == 'control: mode change events not drained'
+    assert loop.n == 3 and [n for n, _ in kept] == [1]
+    assert kept[0][1].tolist() == [dt_s, 2 * dt_s, 3 * dt_s]

@@ -179,10 +179,11 @@ def short_file(tmp_path: Path, **extra) -> Path:
 
 
 def test_sigterm_exits_143_with_every_leg_in_the_summary(tmp_path, capsys):
-    # 3000 s of sim: far longer than the 1 s of wall time before the signal, however fast
-    legs = [{'name': f'leg{i}', 'duration_s': 600.0, 'sea': REGULAR,
+    # legs of 6000 s: the signal, 1 s after the first leg's start, lands inside it (FLEUR's
+    # compiled engine runs about 700x real time here: ~9 s a leg)
+    legs = [{'name': f'leg{i}', 'duration_s': 6000.0, 'sea': REGULAR,
              'command': {'mode': 'propulsion'}} for i in range(5)]
-    path = short_file(tmp_path, legs=legs, record_interval_s=0.01)
+    path = short_file(tmp_path, legs=legs, record_interval_s=0.02)    # 1.5e6 rows at most
     out = tmp_path / 'out'
     done = threading.Event()
     previous = signal.signal(signal.SIGTERM, lambda *a: None)   # a late signal is harmless

@@ -10,7 +10,7 @@ are logged into arrays that ``HelmStepper.leg_log`` and ``station_log`` read.
 
 ``_lower`` and ``_upper`` are Python's ``min`` and ``max`` of two floats (control_kernel), and
 every distance is ``correctly_rounded_hypot`` (foil_kernel: CPython's math.hypot, which libm's
-is not), so the kernel gives the doubles the interpreted helm gave. Cached on disk
+is not), so Python and the kernel agree to the bit. Cached on disk
 (core/jit_kernel.py).
 """
 from __future__ import annotations

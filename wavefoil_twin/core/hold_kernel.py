@@ -227,7 +227,7 @@ def calm_water_resistance(consts, wave, U):
 def added_resistance(consts, theodorsen, levers, we, U, b33, b35, b55, h, hd, q, qd):
     """Joosen's R_AW [N] (eq. 3.55) with harmonic amplitudes from the state, |x|^2 = x^2 +
     (x'/we)^2, and, when FOIL_TERMS, each foil's lift damping pi rho |C| U c s AR/(AR+2) at
-    its lever arm (HullStepper._added_resistance)."""
+    its lever arm."""
     if consts[FOIL_TERMS] != 0.0:
         u = abs(U)
         for i in range(levers.shape[0]):

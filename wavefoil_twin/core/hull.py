@@ -186,7 +186,7 @@ class HullStepper:
         self._head_resistance = head_resistance
         self._following_raw = self._following_table(sea)
         self.c = strip.stations.restoring_coefficients(params.rho_kg_m3, params.g_m_s2)
-        self.substeps = substeps
+        self._substeps = substeps
         self.foil_ids = tuple(f.foil_id for f in params.foils)
         self.input_signals = tuple(f'foil.{f}.{q}' for f in self.foil_ids for q in
                                    ('force_x_n', 'force_z_n', 'moment_y_nm', 'inertia_z_kg',
@@ -208,8 +208,8 @@ class HullStepper:
         u0 = params.towed_speed_m_s if params.surge == 'towed' else (
             0.0 if params.surge == 'locked' else params.initial_speed_m_s)
         # the state, whole_step's arrays (hull_kernel.Y ... GROUND): written in place
-        self.y = np.array([0.0, u0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, params.initial_yaw_rad, 0.0],
-                          dtype=float)
+        self._y = np.array([0.0, u0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, params.initial_yaw_rad, 0.0],
+                           dtype=float)
         self._accel = np.zeros(2)           # heave and pitch accelerations at the step start
         # (valid, t, fz, my, fx, locked mask) of the previous step's foil inputs
         self._previous = np.zeros(6)
@@ -326,6 +326,22 @@ class HullStepper:
             self._surfaces, np.empty_like(self._no_flow), self._no_flow,
             np.zeros(plane_kernel.N_STEP), sea.kernel_regular, sea.kernel_irregular,
             sea.kernel_spectrum)
+
+    @property
+    def y(self) -> np.ndarray:
+        """The state (x, U, eta3, eta3', eta5, eta5', y, v, psi, r) [m, m/s, m, m/s, rad,
+        rad/s, m, m/s, rad, rad/s], the compiled step's own array: setting it writes in place."""
+        return self._y
+
+    @y.setter
+    def y(self, value) -> None:
+        self._y[:] = value
+
+    @property
+    def substeps(self) -> int:
+        """RK4 substeps per macro step, fixed when the hull is built (the compiled step's
+        constants hold it)."""
+        return self._substeps
 
     def compiled_step(self) -> tuple[str, tuple] | None:
         """``('hull', args)`` for ``hull_kernel.whole_step`` (core/stepper.py), or None while

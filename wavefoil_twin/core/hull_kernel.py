@@ -359,7 +359,7 @@ def whole_step_ready(args):
 @kernel
 def steer(dt_s, inputs, args):
     """Move the rudder toward its command (``inputs``) at its rate limit over ``dt_s`` [s]; a
-    NaN command (none) leaves it where it is (HullStepper._steer)."""
+    NaN command (none) leaves it where it is."""
     k, status = args[K], args[STATUS]
     if k[K_RUDDER] != 0.0:
         command = inputs[int(k[K_RUDDER_INDEX])]

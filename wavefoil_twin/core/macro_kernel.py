@@ -1,4 +1,5 @@
-"""Compiled macro steps: the engine's loop (sim/engine.py, ``FusedLoop``) over many Jacobi
+"""Compiled macro steps: the engine's loop (sim/engine.py ``JacobiLoop.advance_compiled``,
+sim/fused.py ``FusedSteps``) over many Jacobi
 macro steps of steppers whose whole step is compiled (core/stepper.py, compiled steps), in
 one call.
 

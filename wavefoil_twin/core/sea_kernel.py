@@ -94,7 +94,7 @@ def crossfade_weight(t, t0, duration):
 def surface_flow(sea, comps, spectrum, r, surfaces, x, y, psi, U, v, t, flow):
     """The lateral orbital velocity (+ port) and its rate [m/s, m/s^2] at each lifting
     surface, ``surfaces`` rows (x from the LCG, depth) [m], of a hull at (x, y) on yaw ``psi``
-    moving at (U, v) in body axes, into ``flow`` (HullStepper._surface_flow outside a
+    moving at (U, v) in body axes, into ``flow`` (hull_kernel.surface_flow outside a
     crossfade; ``kinematics`` across the heading)."""
     c, s = math.cos(psi), math.sin(psi)
     vx, vy, across = U * c - v * s, U * s + v * c, psi + 0.5 * math.pi
@@ -102,6 +102,6 @@ def surface_flow(sea, comps, spectrum, r, surfaces, x, y, psi, U, v, t, flow):
         xs, depth = surfaces[i, 0], surfaces[i, 1]
         u_lat, _, du_lat, _, _ = kinematics(sea, comps, spectrum, r, x + xs * c, -depth, t, vx,
                                             y + xs * s, vy, across, 0.0, False)
-        # the crossfade's sum 0 + w u with w = 1 (HullStepper._surface_flow): the same
+        # the crossfade's sum 0 + w u with w = 1 (HullStepper._fade_flow): the same
         # doubles, -0.0 included
         flow[i, 0], flow[i, 1] = 0.0 + 1.0 * u_lat, 0.0 + 1.0 * du_lat

@@ -14,14 +14,15 @@ engine, never an in-band number.
 
 Compiled steps. A stepper whose whole step is one compiled kernel also offers
 ``compiled_step()``: ``(kind, args)``, or None while its next step needs Python (a
-crossfade). ``kind`` is one of ``COMPILED_KINDS``, the kernels that
-core/macro_kernel.py's loop calls by name: ``<kind>_kernel.whole_step(t_s, dt_s, inputs,
-outputs, args)`` advances from ``t_s`` to ``t_s + dt_s`` with ``inputs`` (float64, in
-``input_signals`` order) held and writes ``outputs`` (float64, in ``output_signals`` order).
-``args`` is a tuple of the stepper's own state arrays, which the kernel updates in place, and
-its constants, with the same numba types for every stepper of a kind. The stepper's ``step``
-makes the same call, so the engine's fused loop, the Python loop and the nodes all compute the
-same doubles.
+crossfade); a hull may also need Python for a step while it gives args (its excitation rebuilt
+for a new heading: ``hull_kernel.whole_step_ready``, which the loop asks before every step).
+``kind`` is one of ``COMPILED_KINDS``, the kernels that core/macro_kernel.py's loop calls by
+name: ``<kind>_kernel.whole_step(t_s, dt_s, inputs, outputs, args)`` advances from ``t_s`` to
+``t_s + dt_s`` with ``inputs`` (float64, in ``input_signals`` order) held and writes
+``outputs`` (float64, in ``output_signals`` order). ``args`` is a tuple of the stepper's own
+state arrays, which the kernel updates in place, and its constants, with the same numba types
+for every stepper of a kind. The stepper's ``step`` makes the same call, so the engine's fused
+loop, the Python loop and the nodes all compute the same doubles.
 """
 from __future__ import annotations
 

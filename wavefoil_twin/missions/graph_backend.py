@@ -54,6 +54,10 @@ class ScheduledStepper:
     def __getattr__(self, name):
         return getattr(self._inner, name)
 
+    def compiled_step(self) -> None:
+        """None: the legs switch in ``step``, which the engine's compiled path would skip."""
+        return None
+
     def initial_outputs(self) -> dict[str, float]:
         return self._inner.initial_outputs()
 

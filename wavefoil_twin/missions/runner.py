@@ -310,9 +310,10 @@ class MissionRunner:
 
         def after_steps(first: int, times: np.ndarray, values: np.ndarray) -> None:
             take.rows(first, times, values)
-            last = (first + len(times) - 1) // PROGRESS_EVERY * PROGRESS_EVERY
-            if progress is not None and last >= first:
-                progress(last * dt, label)
+            if progress is not None:
+                start = -(-first // PROGRESS_EVERY) * PROGRESS_EVERY
+                for n in range(start, first + len(times), PROGRESS_EVERY):
+                    progress(n * dt, label)
 
         error = interrupt = None
         try:

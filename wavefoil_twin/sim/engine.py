@@ -103,6 +103,8 @@ class RowStore:
         """The rows ``rows`` (m, len(names)) at ``times`` (m,) [s], as m calls of ``append``
         would keep them, copied block by block."""
         m, i, last_kept = len(times), 0, -1
+        if m == 0:
+            return
         while i < m:
             first = i + (-self.given) % self.stride     # the next row ``append`` would keep
             if first >= m:
@@ -267,7 +269,8 @@ class JacobiLoop:
     """The macro-step loop, the one every runner drives: the steppers, the signals of the last
     completed step and its index ``n`` (t = n dt).
 
-    ``advance`` runs up to ``n_steps`` steps; a mission runs it leg by leg, ``run`` in one go.
+    ``advance`` runs up to ``n_steps`` steps in Python, ``advance_compiled`` through the
+    compiled path where it can; a mission runs the latter leg by leg, ``run`` in one go.
     """
 
     def __init__(self, steppers: Sequence[Stepper], dt_s: float):
@@ -312,9 +315,10 @@ class JacobiLoop:
         compiled, one Python step at a time otherwise: the same doubles either way.
 
         ``rows(n, times, values)`` gets each compiled run's rows from step n on (signals in
-        ``names`` order), ``row(n, signals)`` each Python step's signals; ``stop()`` is asked
-        between runs. ``until`` = (signal, value): the steps end after the first whose signal
-        is not the value.
+        ``names`` order; buffers the next run overwrites), ``row(n, signals)`` each Python
+        step's signals; ``stop()`` is asked between runs. ``until`` = (signal, value): the
+        steps end after the first whose signal is not the value. A kernel that raises ends
+        the steps like a failing stepper: the steps before it are kept, its message returned.
         """
         fused = FusedSteps.of(self.steppers, names)
         end = self.n + n_steps
@@ -332,12 +336,20 @@ class JacobiLoop:
             if args is not None:
                 vector = np.array([self.signals[name] for name in names])
                 first = self.n + 1
-                done, status = fused.advance(args, first, chunk, self.dt_s, vector, times,
-                                             values, until)
+                times[:chunk] = np.nan          # a step's time is written once it is done
+                failure = None
+                try:
+                    done, status = fused.advance(args, first, chunk, self.dt_s, vector, times,
+                                                 values, until)
+                except (ArithmeticError, RuntimeError, ValueError) as exc:
+                    failure = str(exc)
+                    done = int(np.argmax(np.isnan(times[:chunk])))
                 if done:
                     self.signals = dict(zip(names, vector.tolist()))
                     self.n += done
                     rows(first, times[:done], values[:done])
+                if failure is not None:
+                    return failure
                 if status == FAILED:
                     return _failure(self.steppers, self.n * self.dt_s + self.dt_s,
                                     fused.failed_outputs())
@@ -380,8 +392,9 @@ def run(steppers: Sequence[Stepper], duration_s: float, dt_s: float, *,
     progress : callable, optional
         ``progress(t_s)`` every ``CHUNK_STEPS`` (500) steps.
     stop : callable, optional
-        ``stop()`` true ends the run before the next step (an interrupt): the rows so far,
-        ``complete=False`` and the error ``'interrupted'``.
+        ``stop()`` true ends the run before the next step (an interrupt), asked before every
+        step of the Python loop and between the compiled path's runs of up to ``CHUNK_STEPS``
+        steps: the rows so far, ``complete=False`` and the error ``'interrupted'``.
     sink : object, optional
         Given every row as it is made: ``sink.header(names)`` once, then ``sink.row(t_s,
         values)`` per step, t = 0 included (``sim.runs.CsvRows`` streams them to a CSV).
