@@ -343,7 +343,8 @@ class JacobiLoop:
                                                  values, until)
                 except (ArithmeticError, RuntimeError, ValueError) as exc:
                     failure = str(exc)
-                    done = int(np.argmax(np.isnan(times[:chunk])))
+                    unfinished = np.isnan(times[:chunk])
+                    done = int(np.argmax(unfinished)) if unfinished.any() else chunk
                 if done:
                     self.signals = dict(zip(names, vector.tolist()))
                     self.n += done
