@@ -565,13 +565,12 @@ class HullStepper:
             self._fade = None
         else:
             fade = (t0, duration, old_sea, self._phasors(old_excitation, y[1]))
-        forced = plane and (self.delta != 0.0 or drift[0] != 0.0 or flow is not None
-                            or self._windage is not None)
+        wind = self._windage is not None
+        forced = plane and hk.plane_forced(self.delta, drift[0], flow is not None, wind)
         sea, h, t1 = self.sea, dt_s / self.substeps, t_s + dt_s
         struts = self._strut_buf[:n]
         lateral = self.excitation.lateral
-        if fade is None and self._windage is None and (
-                not plane or (not forced and not lateral and y[7] == 0.0 and y[9] == 0.0)):
+        if fade is None and hk.plane_at_rest(plane, forced, lateral, wind, y[7], y[9]):
             y1, d, f1 = hk.advance(held, sea.kernel_sea, sea.kernel_components,
                                    self._phasor_rows, struts, y, t_s, h, self.substeps, t1)
         else:

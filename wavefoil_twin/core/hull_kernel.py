@@ -467,6 +467,22 @@ def finish(t1, y1, d, f1, held, args, outputs):
 
 
 @kernel
+def plane_forced(delta, drift_y, has_flow, wind):
+    """Whether something forces the horizontal plane besides its own motion and the
+    first-order sway force (checked in every RK4 stage): the rudder, the mean drift, the
+    lateral flow at the surfaces or the wind."""
+    return delta != 0.0 or drift_y != 0.0 or has_flow or wind
+
+
+@kernel
+def plane_at_rest(plane, forced, lateral, wind, v, r):
+    """Whether the step integrates with the horizontal plane at rest (``advance``): no wind,
+    and no manoeuvring model or one that nothing forces, in head or following seas (no
+    lateral force), with no sway ``v`` or yaw rate ``r``; else plane_kernel.advance."""
+    return not wind and (not plane or (not forced and not lateral and v == 0.0 and r == 0.0))
+
+
+@kernel
 def whole_step(t_s, dt_s, inputs, outputs, args):
     """One macro step of the hull from ``t_s`` to ``t_s + dt_s`` [s] with the foils' (and the
     rudder command's) ``inputs`` held, outputs into ``outputs`` (core/stepper.py): the rudder,
@@ -485,17 +501,14 @@ def whole_step(t_s, dt_s, inputs, outputs, args):
         # waves along (or against) the heading the excitation was built on: no lateral flow
         if lateral or y[8] != k[K_YAW]:
             has_flow = surface_flow(t_s, args)
-        # what forces the horizontal plane besides its own motion and the first-order sway
-        # force (checked in every RK4 stage)
-        forced = delta != 0.0 or drift_y != 0.0 or has_flow or wind
+        forced = plane_forced(delta, drift_y, has_flow, wind)
     nsub = int(k[K_SUBSTEPS])
     h = dt_s / nsub
     t1 = t_s + dt_s
     yt = _state_tuple(y)
     struts = args[STRUTS][:n]
     sea, comps = args[SEA], args[COMPS]
-    if not wind and (not plane or (not forced and not lateral and y[7] == 0.0
-                                   and y[9] == 0.0)):
+    if plane_at_rest(plane, forced, lateral, wind, y[7], y[9]):
         y1, d, f1 = advance(held, sea, comps, args[PHASOR_ROWS], struts, yt, t_s, h, nsub, t1)
     else:
         step = args[STEP]
