@@ -23,6 +23,7 @@ from wavefoil_twin.live.view import FIX_TOPIC, LIVE_TOPICS, PLOT_TOPIC, SCENE_TO
 ROOT = Path(__file__).resolve().parents[1]
 RATE_HZ = 10.0
 DURATION_S = 6.0
+LIVE_RATE = 2.0             # the watched run's sim seconds per wall second
 URL_LINE = re.compile(r'foxglove live view on (ws://\S+)')
 WATCHED = ['/clock', '/hull/pose', '/hull/twist', '/foil/fwd/joint_states',
            '/pto/fwd/electrical', *LIVE_TOPICS]
@@ -65,13 +66,17 @@ def _url(err_path: Path, proc, timeout_s: float = 60.0) -> str:
 
 @pytest.fixture(scope='module')
 def runs(tmp_path_factory):
-    """The same short FLEUR graph with --foxglove (a client watching) and without."""
+    """The same short FLEUR graph with --foxglove (a client watching, paced at ``LIVE_RATE``)
+    and without (lockstep as fast as it goes)."""
     tmp = tmp_path_factory.mktemp('live')
     err = tmp / 'stderr.txt'
     with err.open('w') as err_file:
         proc = subprocess.Popen(
             [sys.executable, '-m', 'wavefoil_twin.cli.main', *graph_args(tmp / 'live'),
-             '--foxglove', '127.0.0.1:0', '--foxglove-rate-hz', str(RATE_HZ)],
+             '--foxglove', '127.0.0.1:0', '--foxglove-rate-hz', str(RATE_HZ),
+             # paced (3 s of wall time): a lockstep run can end before a loaded machine has
+             # made the client's subscriptions, which the view does not wait for
+             '--mode', 'realtime', '--rate', str(LIVE_RATE)],
             cwd=ROOT, stdout=subprocess.PIPE, stderr=err_file, stdin=subprocess.DEVNULL,
             text=True)
         try:
