@@ -150,7 +150,7 @@ def whole_step(t_s, dt_s, inputs, outputs, args):
 
     A foil at rest (no relative motion, no current) takes no substeps; a locked foil leaves the
     circuit and the ledger as they are, so while it rests with the same command (NaN equals
-    NaN, core/stepper.same_command) the held outputs are exact.
+    NaN: no command either time) the held outputs are exact.
     """
     state, held, g, n_min = args
     h0, v0, a0, cmd = inputs[0], inputs[1], inputs[2], inputs[3]

@@ -93,8 +93,3 @@ def check_finite(subsystem: str, t_s: float, values: Mapping[str, float],
 def check_outputs(stepper: Stepper, t_s: float, outputs: Mapping[str, float]) -> None:
     """check_finite on a stepper's outputs at ``t_s``, its ``optional_signals`` allowed NaN."""
     check_finite(stepper.name, t_s, outputs, getattr(stepper, 'optional_signals', ()))
-
-
-def same_command(a: float, b: float) -> bool:
-    """Whether two command values are the same command (NaN, no command, equals NaN)."""
-    return a == b or (a != a and b != b)
