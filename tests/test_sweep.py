@@ -213,13 +213,17 @@ def _wait_for(predicate, timeout_s, what):
 @pytest.mark.parametrize('signum, status', [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_interrupt_keeps_every_finished_row(swept, tmp_path, signum, status):
     """parts/ gone, four cases added to the sweep; a signal after the first new case: the table
-    still holds the six earlier rows and gains the new one(s); exit 128 + signal."""
+    still holds the six earlier rows and gains the new one(s); exit 128 + signal.
+
+    The last three new cases sail 120 s each (about 1.5 s of wall time), so that the signal
+    falls while one of them runs: 6 s cases end in a tenth of a second, within the poll."""
     _, out, _ = swept
     out = copy_of(out, tmp_path)
     before = table(out)
     shutil.rmtree(out / PARTS)
     longer = {**SWEEP, 'parameters': {'waves.frequency_hz': FREQUENCIES + [0.8, 0.85, 0.9, 0.95],
-                                      'foil.chord_m': CHORDS + [0.23] * 4}}
+                                      'foil.chord_m': CHORDS + [0.23] * 4,
+                                      'simulation.duration_s': [6.0] * 7 + [120.0] * 3}}
     path = tmp_path / 'longer.yaml'
     path.write_text(yaml.safe_dump(longer, sort_keys=False))
     proc = subprocess.Popen([sys.executable, '-m', 'wavefoil_twin.cli.main', 'sweep', str(path),
@@ -237,7 +241,9 @@ def test_interrupt_keeps_every_finished_row(swept, tmp_path, signum, status):
     assert proc.returncode == status, err
     assert 'Traceback' not in err and 'interrupted' in err
     rows = {r['config_hash']: r for r in table(out)}
-    assert comparable([rows[r['config_hash']] for r in before]) == comparable(before)
+    assert [rows[r['config_hash']]['simulation.duration_s'] for r in before] == [6.0] * 6
+    assert comparable([rows[r['config_hash']] for r in before],
+                      skip=('simulation.duration_s',)) == comparable(before)
     assert 7 <= len(rows) < 10
     assert len(pacsv.read_csv(out / 'results.csv').to_pylist()) == len(rows)
     summary = strict_json((out / 'summary.json').read_text())
