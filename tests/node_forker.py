@@ -8,9 +8,11 @@ test in it has started a ROS context (a forked child would inherit locks of thre
 not have). This server is a fresh interpreter that never starts one: it imports the node
 modules once, as the console script's launcher has, then runs ``fork_spawn`` for each node, so
 every node is the code a console-script run forks, with its own session, log file,
-environment, working directory and command line; like those, each node loads its compiled
-kernels and reads its run's hull table itself. Exit statuses come back over the pipe; a pidfd
-tells the test side when a node has ended, so polling costs no round trip.
+environment, working directory and command line. Like the console script's launcher, which
+builds its run's vessel before it forks, the server builds the shipped vessels once, so a node
+finds the compiled kernels loaded; each node reads its run's hull table itself. Exit statuses
+come back over the pipe; a pidfd tells the test side when a node has ended, so polling costs no
+round trip.
 
 The ``forked_nodes`` fixture (tests/conftest.py) puts ``start_node`` on this server for the
 tests that ask for it; the tests of starting and supervising processes keep the fresh
@@ -32,6 +34,9 @@ REPLY_TIMEOUT_S = 120.0        # the server's start-up (its imports) on a loaded
 REAP_TIMEOUT_S = 10.0          # a node whose pidfd says it ended is reaped within this
 # room in the server's argv area for the command line each forked node shows (_retitle)
 _TITLE_ROOM = ' ' * 2048
+# every kernel signature the graph tests' vessels use: FLEUR, and the open-water 5 m vessel with
+# its rudder and manoeuvring plane
+LOADED_VESSELS = ('config/fleur.yaml', 'config/autonaut5m.yaml')
 NODE_MODULES = ('sim_clock', 'recorder', 'wave_source', 'hull_dynamics', 'foil',
                 'pto_generator', 'mode_controller', 'helm', 'navigation', 'lockstep_main')
 
@@ -45,6 +50,7 @@ def serve() -> int:
     from wavefoil_twin.ros.graph import multiprocess
     for module in NODE_MODULES:
         importlib.import_module(f'wavefoil_twin.ros.nodes.{module}')
+    _load_kernels()
     graph.FORK_NODES = True
     if not multiprocess.may_fork():     # the console script's own condition for forking
         print('node_forker: this interpreter may not fork its nodes', file=sys.stderr)
@@ -64,6 +70,20 @@ def serve() -> int:
         except Exception as exc:             # the test side raises it (the launcher would)
             reply({'error': f'{type(exc).__name__}: {exc}'})
     return 0
+
+
+def _load_kernels() -> None:
+    """Build the shipped vessels once, as the console script's launcher builds its run's
+    vessel before it forks: each stepper loads its compiled kernel when built, so a forked node
+    finds it in memory instead of loading it from the on-disk cache (about half a second of CPU
+    a node, ten nodes a run). The hull tables are dropped again: a node reads its run's table,
+    as a console-script node would were the launcher's not in its memory."""
+    from wavefoil_twin.ros.nodes.params import load_model
+    from wavefoil_twin.sim import model
+    with model.strip_cache_dir(model.shared_cache_dir()):
+        for config in LOADED_VESSELS:
+            load_model(str(ROOT / config), [])
+    model._STRIPS.clear()
 
 
 def _handle(req: dict, children: dict) -> dict:

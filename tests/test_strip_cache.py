@@ -39,6 +39,25 @@ def test_the_table_file_is_what_a_node_reads(tmp_path):
     assert np.array_equal(model.strip_theory(cfg, cache_dir=tmp_path).a3, 2.0 * built.a3)
 
 
+def test_a_table_held_in_memory_is_written_to_a_folder_that_lacks_it(tmp_path):
+    """A second graph run from one process: the launcher finds the table in memory, and its
+    run's folder, which the nodes read, still gets the file (the same table, not computed
+    again)."""
+    cfg = fresh(load_config('fleur'))
+    built = model.strip_theory(cfg)
+    assert not list(tmp_path.glob('*'))
+    with model.strip_cache_dir(tmp_path / 'run1'):
+        assert model.build_vessel(cfg).strip is built
+    [file] = (tmp_path / 'run1').glob('strip_*.npz')
+    fresh(cfg)
+    with model.strip_cache_dir(tmp_path / 'run1'):
+        again = model.strip_theory(cfg)
+    assert again is not built
+    assert np.array_equal(again.a3, built.a3) and np.array_equal(again.b3, built.b3)
+    assert again._radiation_rows == built._radiation_rows
+    assert np.array_equal(again.wave_table.coefficients_kg_m, built.wave_table.coefficients_kg_m)
+
+
 def test_a_table_file_of_other_stations_is_not_used(tmp_path):
     cfg = fresh(load_config('fleur'))
     built = model.strip_theory(cfg, cache_dir=tmp_path)

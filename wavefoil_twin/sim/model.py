@@ -315,12 +315,19 @@ def strip_theory(cfg: Mapping, *, cache_dir: str | Path | None = None) -> StripT
     values, so a run gives bit for bit the results of a fresh table.
     """
     key = strip_key(cfg)
+    folders = [Path(cache_dir)] if cache_dir is not None else list(_CACHE_DIR)
     if key in _STRIPS:
-        return _STRIPS[key]
+        # a table held in memory still goes to the folders that lack it: a graph's nodes read
+        # their run's folder, and would each compute the table if this process did not write it
+        strip = _STRIPS[key]
+        missing = [f for f in (folder / f'strip_{key}.npz' for folder in folders)
+                   if not f.is_file()]
+        if missing:
+            _write_table(missing, strip, strip.stations, strip.wave_table)
+        return strip
     env = section(cfg, 'environment')
     stations = build_stations(section(cfg, 'hull'))
     rho, g = env.get('rho_kg_m3', WATER_DENSITY_KG_M3), env.get('g_m_s2', GRAVITY_M_S2)
-    folders = [Path(cache_dir)] if cache_dir is not None else list(_CACHE_DIR)
     michell = section(cfg, 'hull').get('wave_resistance', 'michell') == 'michell'
     table = wave = None
     missing = []
