@@ -9,10 +9,10 @@ not have). This server is a fresh interpreter that never starts one: it imports 
 modules once, as the console script's launcher has, then runs ``fork_spawn`` for each node, so
 every node is the code a console-script run forks, with its own session, log file,
 environment, working directory and command line. Like the console script's launcher, which
-builds its run's vessel before it forks, the server builds the shipped vessels once, so a node
-finds the compiled kernels loaded; each node reads its run's hull table itself. Exit statuses
-come back over the pipe; a pidfd tells the test side when a node has ended, so polling costs no
-round trip.
+builds its run's vessel before it forks, the server builds FLEUR and the 5 m vessel once, so a
+node finds their compiled kernels loaded (a helm's it still loads itself); each node reads its
+run's hull table itself. Exit statuses come back over the pipe; a pidfd tells the test side
+when a node has ended, so polling costs no round trip.
 
 The ``forked_nodes`` fixture (tests/conftest.py) puts ``start_node`` on this server for the
 tests that ask for it; the tests of starting and supervising processes keep the fresh
@@ -30,12 +30,15 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-REPLY_TIMEOUT_S = 120.0        # the server's start-up (its imports) on a loaded machine
+REPLY_TIMEOUT_S = 120.0        # a reply to a request on a loaded machine
+# the server's start-up: its imports and the vessels' builds, which in a fresh clone compile
+# every kernel (about a minute of CPU, more with the other worker compiling too)
+READY_TIMEOUT_S = 600.0
 REAP_TIMEOUT_S = 10.0          # a node whose pidfd says it ended is reaped within this
 # room in the server's argv area for the command line each forked node shows (_retitle)
 _TITLE_ROOM = ' ' * 2048
-# every kernel signature the graph tests' vessels use: FLEUR, and the open-water 5 m vessel with
-# its rudder and manoeuvring plane
+# the kernel signatures of most graph tests' vessels: FLEUR, and the open-water 5 m vessel with
+# its rudder and manoeuvring plane (no helm)
 LOADED_VESSELS = ('config/fleur.yaml', 'config/autonaut5m.yaml')
 NODE_MODULES = ('sim_clock', 'recorder', 'wave_source', 'hull_dynamics', 'foil',
                 'pto_generator', 'mode_controller', 'helm', 'navigation', 'lockstep_main')
@@ -73,7 +76,7 @@ def serve() -> int:
 
 
 def _load_kernels() -> None:
-    """Build the shipped vessels once, as the console script's launcher builds its run's
+    """Build FLEUR and the 5 m vessel once, as the console script's launcher builds its run's
     vessel before it forks: each stepper loads its compiled kernel when built, so a forked node
     finds it in memory instead of loading it from the on-disk cache (about half a second of CPU
     a node, ten nodes a run). The hull tables are dropped again: a node reads its run's table,
@@ -138,13 +141,13 @@ class NodeForker:
              _TITLE_ROOM], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
             start_new_session=True, preexec_fn=child_setup, close_fds=True,
             cwd=str(ROOT))
-        assert self._read() == {'ready': True}
+        assert self._read(READY_TIMEOUT_S) == {'ready': True}
 
-    def _read(self) -> dict:
-        ready = select.select([self.proc.stdout], [], [], REPLY_TIMEOUT_S)[0]
+    def _read(self, timeout_s: float = REPLY_TIMEOUT_S) -> dict:
+        ready = select.select([self.proc.stdout], [], [], timeout_s)[0]
         line = self.proc.stdout.readline() if ready else b''
         if not line:
-            raise RuntimeError(f'node_forker did not answer within {REPLY_TIMEOUT_S} s '
+            raise RuntimeError(f'node_forker did not answer within {timeout_s} s '
                                f'(exit status {self.proc.poll()})')
         return json.loads(line)
 

@@ -49,13 +49,32 @@ def test_a_table_held_in_memory_is_written_to_a_folder_that_lacks_it(tmp_path):
     with model.strip_cache_dir(tmp_path / 'run1'):
         assert model.build_vessel(cfg).strip is built
     [file] = (tmp_path / 'run1').glob('strip_*.npz')
+    with np.load(file) as data:
+        stored = dict(data)
+    assert np.array_equal(stored['a3'], built.a3) and np.array_equal(stored['b3'], built.b3)
+    assert np.array_equal(stored['wave_coefficient'], built.wave_table.coefficients_kg_m)
+    assert np.array_equal(stored['wave_tau'], built.wave_table.tau)
     fresh(cfg)
     with model.strip_cache_dir(tmp_path / 'run1'):
         again = model.strip_theory(cfg)
-    assert again is not built
-    assert np.array_equal(again.a3, built.a3) and np.array_equal(again.b3, built.b3)
-    assert again._radiation_rows == built._radiation_rows
-    assert np.array_equal(again.wave_table.coefficients_kg_m, built.wave_table.coefficients_kg_m)
+    assert again is not built and again._radiation_rows == built._radiation_rows
+    np.savez(file, **{**stored, 'a3': 2.0 * stored['a3']})    # read, not computed again:
+    fresh(cfg)
+    with model.strip_cache_dir(tmp_path / 'run1'):
+        assert np.array_equal(model.strip_theory(cfg).a3, 2.0 * built.a3)
+
+
+def test_a_folder_that_cannot_be_written_is_said_once(tmp_path, caplog):
+    """A cache below a file cannot be written: one warning, not one per build of the vessel
+    (a sweep's every case, the summary's second call)."""
+    cfg = fresh(load_config('fleur'))
+    (tmp_path / 'taken').write_text('a file')
+    with model.strip_cache_dir(tmp_path / 'taken' / 'cache'), caplog.at_level('WARNING'):
+        for _ in range(3):
+            model.build_vessel(cfg)
+    file = tmp_path / 'taken' / 'cache' / f'strip_{model.strip_key(cfg)}.npz'
+    said = [r.getMessage() for r in caplog.records if 'hull table not cached' in r.getMessage()]
+    assert len(said) == 1 and said[0].startswith(f'hull table not cached in {file}: ')
 
 
 def test_a_table_file_of_other_stations_is_not_used(tmp_path):

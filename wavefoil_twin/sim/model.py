@@ -248,6 +248,7 @@ MAX_CACHED_STRIPS = 4                      # hulls held in memory per process
 # what a cached table was computed with: a file from another method is never read back
 TABLE_METHODS = 'lewis-ursell-tasai; michell with separated-run cut at 20 deg'
 _STRIPS: dict[str, StripTheory] = {}
+_UNWRITABLE: set[Path] = set()             # table files this process failed to write
 _CACHE_DIR: list[Path] = []                  # innermost strip_cache_dir() first
 
 
@@ -321,7 +322,7 @@ def strip_theory(cfg: Mapping, *, cache_dir: str | Path | None = None) -> StripT
         # their run's folder, and would each compute the table if this process did not write it
         strip = _STRIPS[key]
         missing = [f for f in (folder / f'strip_{key}.npz' for folder in folders)
-                   if not f.is_file()]
+                   if f not in _UNWRITABLE and not f.is_file()]
         if missing:
             _write_table(missing, strip, strip.stations, strip.wave_table)
         return strip
@@ -363,6 +364,7 @@ def _write_table(files: Sequence[Path], strip: StripTheory, stations: HullStatio
         try:
             write_bytes_atomic(file, buffer.getvalue())
         except OSError as exc:      # a cache that cannot be written costs time, not the run
+            _UNWRITABLE.add(file)   # said once: a table held in memory does not try it again
             LOG.warning('hull table not cached in %s: %s', file, exc)
 
 
