@@ -132,7 +132,7 @@ class _Guard:
 def test_sigint_at_any_moment_keeps_every_leg_that_ran(strip):
     """Many short legs, a real SIGINT at spread-out moments: every leg that ran is in the
     result (the last partial), and the legs cover the whole recorded time series."""
-    legs = [{'name': f'leg{i}', 'duration_s': 1.0, 'sea': REGULAR,
+    legs = [{'name': f'leg{i}', 'duration_s': 10.0, 'sea': REGULAR,
              'command': {'mode': 'propulsion' if i % 2 else 'recovery'}} for i in range(16)]
     mission = mission_from_dict({'vessel': 'fleur', 'settle_s': 0.05, 'legs': legs})
     MissionRunner(mission, strip=strip).run()          # loads the kernels

@@ -31,6 +31,7 @@ from typing import Callable
 import rclpy
 from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter_client import AsyncParameterClient
@@ -69,6 +70,8 @@ SETTLE_S = 0.5                    # the graph must stay unchanged this long befo
 # A service's request topic can match before its reply topic does, and a reply sent before
 # that is lost: an unanswered request for the navigation periods is sent again after this long
 PERIOD_RETRY_S = 2.0
+# at the end, the longest wait for the graph to acknowledge the last commands and step ack
+DELIVERY_TIMEOUT_S = 2.0
 
 
 @dataclass(frozen=True)
@@ -217,6 +220,18 @@ class Autopilot(Node):
         """Stop run_autopilot after this step (acknowledged first)."""
         self.finished = True
 
+    def wait_delivered(self, timeout_s: float = DELIVERY_TIMEOUT_S) -> bool:
+        """Wait, at most ``timeout_s`` [s], until the graph's subscribers have acknowledged
+        every command and step ack this autopilot published (reliable QoS). A node destroyed
+        right after its last ack can lose it, and the clock would then wait for that step
+        until its step timeout. True if all were acknowledged in time."""
+        deadline = time.monotonic() + timeout_s
+        for pub in [*self._pub.values(), self._ack]:
+            left = max(deadline - time.monotonic(), 0.0)
+            if not pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))):
+                return False
+        return True
+
     # -- the lockstep side -------------------------------------------------------------------
     def _overrides(self, name: str) -> bool:
         return getattr(type(self), name) is not getattr(Autopilot, name)
@@ -364,6 +379,8 @@ def run_autopilot(cls: type[Autopilot], *, domain_id: int | None = None, namespa
     except (KeyboardInterrupt, ExternalShutdownException):
         return 130
     finally:
+        if node is not None and rclpy.ok():
+            node.wait_delivered()
         if executor is not None:
             executor.shutdown(timeout_sec=1.0)
         if node is not None:
