@@ -160,7 +160,11 @@ with tempfile.TemporaryDirectory(prefix='wavefoil_startup_') as tmp:
     status = Path(tmp) / 'run' / 'status' / 'sim_clock.json'
     first_tick = status.stat().st_mtime - s['wall_s']
     t1 = time.time()
-print(json.dumps({'start_up_s': first_tick - t0, 'total_s': t1 - t0, 'error': s['error']}))
+    logs = {} if s['error'] is None else {  # the run folder goes with tmp: keep what failed
+        p.stem: p.read_text(errors='replace').splitlines()[-5:]
+        for p in sorted((Path(tmp) / 'run' / 'logs').glob('*.log'))}
+print(json.dumps({'start_up_s': first_tick - t0, 'total_s': t1 - t0, 'error': s['error'],
+                  'logs': logs}))
 '''
 
 
@@ -192,7 +196,8 @@ def bench_graph_startup(baseline: str | None = None, config: str = 'config/fleur
         for name, tree in trees:
             r = _graph_start_up(tree, config)
             if r['error']:
-                raise TwinConfigError(f'bench graph-startup ({name}): {r["error"]}')
+                raise TwinConfigError(f'bench graph-startup ({name}): {r["error"]}; the nodes\' '
+                                      f'last log lines: {r.get("logs", {})}')
             runs[name].append(r)
     out = {}
     for name, _ in trees:
